@@ -1,0 +1,17 @@
+"""Exceptions that the command line turns into a one-line message and exit code 2."""
+
+
+class UserError(ValueError):
+    """Bad input from the user: a problem file, an option, a data file.
+
+    The message is one line that names the offending key or value and what is
+    allowed. The CLI prints it without a traceback and exits with status 2.
+    """
+
+
+class ProblemError(UserError):
+    """A problem file that does not validate; the message starts with the key path."""
+
+    def __init__(self, path: str, message: str):
+        self.path = path
+        super().__init__(f"{path}: {message}" if path else message)

@@ -1,0 +1,165 @@
+"""Problem files: TOML → validated :class:`Problem` (SI units inside).
+
+A problem file is complete: nothing depends on the working directory except
+paths written in it, which are relative to the file. Sections:
+
+``[engine]``     the engine (model or measured torque), owned by :mod:`balancecam.engine.config`
+``[mechanism]``  cam, follower, guides, gears, spring (optional; needed by design commands)
+``[design]``     the optimiser: free variables, bounds, constraint limits (optional)
+
+Every key, with unit, default and meaning, is listed in ``docs/problem-keys.md``,
+generated from the declarations by ``python -m balancecam.problem --reference``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import tomllib
+from pathlib import Path
+
+from .errors import ProblemError, UserError
+from .schema import from_table, markdown_reference, param
+
+# Sections are registered here by name → (dataclass, required). Modules that own
+# a section import this registry lazily in `_sections()` so importing problem.py
+# stays cheap and cycle-free.
+
+
+def _sections():
+    from .engine.config import EngineConfig
+
+    sections = {"engine": (EngineConfig, True)}
+    try:
+        from .mechanism_config import MechanismConfig
+        sections["mechanism"] = (MechanismConfig, False)
+    except ModuleNotFoundError as exc:  # the mechanism section is added by the mechanism work
+        if exc.name != f"{__package__}.mechanism_config":
+            raise
+    try:
+        from .optimize.config import DesignConfig
+        sections["design"] = (DesignConfig, False)
+    except ModuleNotFoundError as exc:
+        if exc.name != f"{__package__}.optimize.config":
+            raise
+    return sections
+
+
+@dataclasses.dataclass(frozen=True)
+class _Header:
+    name: str = param("", doc="Problem name; results go to results/<name>/ (default: the file name without .toml)")
+    description: str = param("", doc="Free text shown in reports")
+
+
+@dataclasses.dataclass(frozen=True)
+class Problem:
+    """A validated design problem.
+
+    Attributes
+    ----------
+    name : str
+        Problem name (file stem unless ``name`` is given).
+    description : str
+    path : pathlib.Path or None
+        The file it was read from; relative paths inside resolve against its folder.
+    sections : dict
+        Validated section dataclasses by section name (``engine``, ``mechanism``, ...).
+    """
+
+    name: str
+    description: str
+    path: Path | None
+    sections: dict
+
+    @property
+    def engine(self):
+        return self.sections["engine"]
+
+    @property
+    def mechanism(self):
+        return self.sections.get("mechanism")
+
+    @property
+    def design(self):
+        return self.sections.get("design")
+
+    @property
+    def base_dir(self) -> Path:
+        return self.path.parent if self.path is not None else Path.cwd()
+
+    def resolve(self, relative: str) -> Path:
+        """A path written in the problem file, resolved against the file's folder."""
+        p = Path(relative)
+        return p if p.is_absolute() else (self.base_dir / p)
+
+    def replace(self, **sections) -> "Problem":
+        """A copy with some sections replaced (used by sweeps and studies)."""
+        new = dict(self.sections)
+        new.update(sections)
+        return dataclasses.replace(self, sections=new)
+
+
+def problem_from_dict(data: dict, *, name: str = "problem", path: Path | None = None) -> Problem:
+    """Validate a parsed TOML document into a :class:`Problem`."""
+    sections = _sections()
+    header_keys = {f.name for f in dataclasses.fields(_Header)}
+    unknown = sorted(set(data) - header_keys - set(sections))
+    if unknown:
+        raise ProblemError(unknown[0], "unknown top-level key; allowed: "
+                           + ", ".join(sorted(header_keys | set(sections))))
+    header = from_table(_Header, {k: v for k, v in data.items() if k in header_keys})
+    parsed = {}
+    for key, (cls, required) in sections.items():
+        if key in data:
+            parsed[key] = from_table(cls, data[key], key)
+        elif required:
+            raise ProblemError(key, "missing required section")
+    problem = Problem(name=header.name or name, description=header.description,
+                      path=path, sections=parsed)
+    for key, section in parsed.items():  # cross-section rules (e.g. files that must exist)
+        check = getattr(section, "check_in_problem", None)
+        if callable(check):
+            check(problem, key)
+    return problem
+
+
+def load_problem(path: str | Path) -> Problem:
+    """Read and validate a problem file.
+
+    Raises
+    ------
+    balancecam.errors.UserError
+        Unreadable file, TOML syntax error, or a key that does not validate;
+        the message names the key path and what is allowed.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise UserError(f"{path}: no such problem file")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise UserError(f"{path}: not valid TOML: {exc}") from None
+    try:
+        return problem_from_dict(data, name=path.stem, path=path.resolve())
+    except ProblemError as exc:
+        raise ProblemError("", f"{path.name}: {exc}") from None
+
+
+def reference_markdown() -> str:
+    """The problem-file key reference (Markdown), generated from the declarations."""
+    out = ["# Problem-file keys\n",
+           "Generated by `python -m balancecam.problem --reference`; do not edit by hand.\n",
+           "Units are SI unless the key's suffix says otherwise (`_deg`, `_rpm`, `_mm`).\n",
+           "\n## Top level\n", markdown_reference(_Header)]
+    for key, (cls, required) in _sections().items():
+        out.append(f"\n## `[{key}]`{'' if required else ' (optional)'}\n")
+        out.append(markdown_reference(cls, key))
+    return "\n".join(out)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    if sys.argv[1:] == ["--reference"]:
+        sys.stdout.write(reference_markdown())
+    else:
+        print("usage: python -m balancecam.problem --reference", file=sys.stderr)
+        sys.exit(2)
