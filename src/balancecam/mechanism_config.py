@@ -1,0 +1,86 @@
+"""The ``[mechanism]`` section: cam, follower, guides, gears and spring.
+
+Defaults are the thesis' prototype (Tables 6–7, §4.3–4.4, Fig. 85) where it
+gives a value; the rest are stated assumptions.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from .errors import ProblemError
+from .schema import param, section
+
+
+@dataclasses.dataclass(frozen=True)
+class CamConfig:
+    base_radius_m: float = param(0.05, unit="m", gt=0, doc="Pitch radius at zero lift, R0: the thesis' 'initial radius' (Table 7)")
+    roller_radius_m: float = param(0.008, unit="m", gt=0, doc="Roller radius (Table 7; a 625-2RS bearing is 8 mm)")
+    offset_m: float = param(0.0, unit="m", doc="Follower axis offset from the cam centre, e (0 = radial follower)")
+    phase_deg: float = param(0.0, unit="deg", doc="Cam mounting phase: cam angle of the crank's 0° (assembly error studies)")
+    thickness_m: float = param(0.003, unit="m", gt=0, doc="Plate thickness (3 mm laser-cut steel, §4.4); used for cam inertia")
+    density_kg_m3: float = param(7850.0, unit="kg/m3", gt=0, doc="Cam plate density")
+    bore_diameter_m: float = param(0.017, unit="m", gt=0, doc="Shaft bore cut in the plate (6003 bearing seat is 17 mm)")
+    keyway_width_m: float = param(0.005, unit="m", ge=0, doc="Keyway width at the bore (0 = none)")
+    keyway_depth_m: float = param(0.0023, unit="m", ge=0, doc="Keyway depth beyond the bore radius")
+
+    def check(self, path):
+        if abs(self.offset_m) >= self.base_radius_m:
+            raise ProblemError(f"{path}.offset_m", f"must be smaller than base_radius_m ({self.base_radius_m:g} m), got {self.offset_m:g}")
+        if self.roller_radius_m >= self.base_radius_m:
+            raise ProblemError(f"{path}.roller_radius_m", f"must be smaller than base_radius_m ({self.base_radius_m:g} m)")
+        if 0.5 * self.bore_diameter_m + self.keyway_depth_m >= self.base_radius_m - self.roller_radius_m:
+            raise ProblemError(f"{path}.bore_diameter_m", "bore and keyway do not fit inside the cam's base circle")
+
+
+@dataclasses.dataclass(frozen=True)
+class FollowerConfig:
+    mass_kg: float = param(0.12, unit="kg", ge=0, doc="Moving follower mass (rod, roller, adjuster); a third of the spring's active mass is added")
+    guide_spacing_m: float = param(0.08, unit="m", gt=0, doc="Distance b between supports A and B (Fig. 85)")
+    guide_overhang_m: float = param(0.03, unit="m", ge=0, doc="Distance a from support A to the roller centre at zero lift (assumed; not given by the thesis)")
+    friction_bushing: float = param(0.03, unit="-", ge=0, lt=1, doc="μ_A, follower on the nylon bushing (Eq. 114)")
+    friction_guide: float = param(0.20, unit="-", ge=0, lt=1, doc="μ_B, follower on the steel support (Eq. 115)")
+
+
+@dataclasses.dataclass(frozen=True)
+class SpringConfig:
+    material: str = param("music_wire", doc="Wire material key (see `balancecam spring --help`)")
+    ends: str = param("squared-ground", choices=("plain", "plain-ground", "squared", "squared-ground"), doc="End type (Shigley Table 10-1)")
+    wire_diameter_m: float = param(0.004, unit="m", gt=0, doc="Wire diameter d")
+    mean_diameter_m: float = param(0.027, unit="m", gt=0, doc="Mean coil diameter D (Table 6: 31 mm outside, 4 mm wire)")
+    active_coils: float = param(5.0, unit="-", gt=0, doc="Active coils Na")
+    free_length_m: float = param(0.08, unit="m", gt=0, doc="Free length L0 (not given by the thesis; assumed)")
+    rate_N_per_m: float = param(0.0, unit="N/m", ge=0, doc="Measured rate overriding the one computed from the geometry (0 = compute; the thesis measured 24.2 kN/m)")
+    preload_N: float = param(242.0, unit="N", ge=0, doc="Spring force at zero lift, P (Table 7)")
+    end_condition: str = param("flat-parallel", choices=("flat-parallel", "flat-pivoted", "pivoted-pivoted", "clamped-free"), doc="End condition for buckling (α = 0.5, 0.707, 1, 2)")
+    peened: bool = param(False, doc="Shot-peened wire (Zimmerli peened fatigue data)")
+
+    def check(self, path):
+        c = self.mean_diameter_m / self.wire_diameter_m
+        if c <= 1.0:
+            raise ProblemError(f"{path}.mean_diameter_m", f"must exceed wire_diameter_m (spring index {c:.3g} ≤ 1)")
+
+
+@dataclasses.dataclass(frozen=True)
+class GearInertiaConfig:
+    crank_side_kg_m2: float = param(0.0, unit="kg m2", ge=0, doc="Inertia turning with the crank (drive gear, trigger wheel)")
+    cam_side_kg_m2: float = param(0.0, unit="kg m2", ge=0, doc="Inertia turning with the cam (driven gear, shaft), referred to the crank by 1/g²; the cam plate is added from its geometry")
+
+
+@dataclasses.dataclass(frozen=True)
+class SeedConfig:
+    """The thesis' cam construction (Eq. 102–111) used by ``design-seed``."""
+    crank_step_deg: float = param(10.0, unit="deg", gt=0, doc="Construction step Δθ (Table 7)")
+    moving_average_points: int = param(12, unit="-", ge=1, doc="Moving average applied to the torque (§4.3.1)")
+    torque_convention: str = param("thesis", choices=("thesis", "energy"), doc="'thesis': crank torque used as cam torque as printed in Eq. 106; 'energy': T_cam = g T_crank")
+    torque_source: str = param("engine", choices=("engine",), doc="Torque the cam is built to cancel: the problem's engine torque (model or csv)")
+    preload_study_N: list[float] = param((), unit="N", ge=0, doc="Extra preloads to run on the same cam (§4.5.2: 121, 242, 363)")
+
+
+@dataclasses.dataclass(frozen=True)
+class MechanismConfig:
+    cam: CamConfig = section(CamConfig, doc="Plate cam geometry.")
+    follower: FollowerConfig = section(FollowerConfig, doc="Roller follower and its guides (Fig. 85).")
+    spring: SpringConfig = section(SpringConfig, doc="Helical compression spring (a starting point or fixed value for the optimiser).")
+    inertia: GearInertiaConfig = section(GearInertiaConfig, doc="Added rotating inertia of gears and shafts (§4.5.1).")
+    seed: SeedConfig = section(SeedConfig, doc="The thesis' construction for `design-seed`.")

@@ -1,0 +1,105 @@
+"""The ``[design]`` section: decision variables (bounds, scaling, fixing) and constraint limits.
+
+Every decision variable carries, next to its name, the unit, bounds, the
+starting value and a scaling reference (OpenMDAO style); the CasADi symbol of
+each is named with the same string as its config key and its result field.
+A variable with ``fixed = true`` is held at ``value``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from ..errors import ProblemError
+from ..schema import param, section
+
+# name: (unit, lower, upper, value, ref, doc) — defaults for the GX120-size envelope
+VARIABLES = {
+    "smoothing_window_deg": ("deg", 0.0, 180.0, 20.0, 10.0,
+                             "Width of the periodic box kernel through which the lift is formed (crank degrees)"),
+    "wire_diameter_m": ("m", 0.002, 0.0065, 0.004, 1e-3, "Spring wire diameter d"),
+    "mean_diameter_m": ("m", 0.012, 0.045, 0.027, 1e-2, "Spring mean coil diameter D"),
+    "active_coils": ("-", 3.0, 15.0, 5.0, 1.0, "Spring active coils Na"),
+    "free_length_m": ("m", 0.03, 0.12, 0.08, 1e-2, "Spring free length L0"),
+    "preload_N": ("N", 10.0, 1500.0, 242.0, 100.0, "Spring force at zero lift P"),
+    "base_radius_m": ("m", 0.03, 0.07, 0.05, 1e-2, "Cam pitch radius at zero lift R0"),
+}
+
+
+def _variable_class(name, unit, lower, upper, value, ref, doc):
+    cls = dataclasses.make_dataclass(
+        f"Variable_{name}",
+        [("lower", float, param(lower, unit=unit, doc=f"Lower bound of {name}")),
+         ("upper", float, param(upper, unit=unit, doc=f"Upper bound of {name}")),
+         ("value", float, param(value, unit=unit, doc=f"Start value of {name} (the value used when fixed)")),
+         ("ref", float, param(ref, unit=unit, gt=0, doc="Scaling reference: the NLP works in value/ref")),
+         ("fixed", bool, param(False, doc=f"Hold {name} at `value`"))],
+        frozen=True)
+
+    def check(self, path):
+        if self.lower > self.upper:
+            raise ProblemError(f"{path}.lower", f"must be ≤ upper ({self.upper:g}), got {self.lower:g}")
+        if not (self.lower <= self.value <= self.upper):
+            raise ProblemError(f"{path}.value", f"must lie in [lower, upper] = [{self.lower:g}, {self.upper:g}], got {self.value:g}")
+    cls.check = check
+    cls.__doc__ = doc
+    return cls
+
+
+VARIABLE_CLASSES = {k: _variable_class(k, *v) for k, v in VARIABLES.items()}
+
+VariablesConfig = dataclasses.make_dataclass(
+    "VariablesConfig",
+    [(k, cls, section(cls, doc=f"{VARIABLES[k][5]} [{VARIABLES[k][0]}]")) for k, cls in VARIABLE_CLASSES.items()],
+    frozen=True)
+
+
+@dataclasses.dataclass(frozen=True)
+class LiftConfig:
+    nodes: int = param(72, unit="-", ge=8, doc="Lift nodes over one cam revolution (trigonometric interpolation)")
+    lower_m: float = param(-0.012, unit="m", doc="Lowest lift allowed (below the base pitch radius)")
+    upper_m: float = param(0.025, unit="m", doc="Highest lift allowed")
+
+    def check(self, path):
+        if self.lower_m >= self.upper_m:
+            raise ProblemError(f"{path}.lower_m", "must be below upper_m")
+        if self.nodes % 2:
+            raise ProblemError(f"{path}.nodes", f"must be even (trigonometric interpolation), got {self.nodes}")
+
+
+@dataclasses.dataclass(frozen=True)
+class ConstraintsConfig:
+    max_pressure_angle_deg: float = param(30.0, unit="deg", gt=0, lt=80, doc="Largest pressure angle |ψ|")
+    min_surface_curvature_radius_m: float = param(0.002, unit="m", ge=0, doc="Smallest convex cam-surface radius of curvature beyond the roller (no undercut, laser-cuttable)")
+    max_outer_radius_m: float = param(0.075, unit="m", gt=0, doc="Largest cam-surface radius (envelope)")
+    min_contact_force_N: float = param(20.0, unit="N", ge=0, doc="Smallest cam–follower axial contact force (no jump), at every speed")
+    min_friction_margin: float = param(0.5, unit="-", gt=0, le=1, doc="Lower limit of 1 − κ tan ψ (1 = no friction; self-locking at 0)")
+    static_safety_factor: float = param(1.2, unit="-", gt=0, doc="n_s: corrected shear stress at the largest deflection and at solid ≤ S_sy / n_s")
+    stress_correction: str = param("bergstrasser", choices=("bergstrasser", "wahl"), doc="Curvature correction of the shear stress (Eq. 36–37)")
+    fatigue_safety_factor: float = param(1.5, unit="-", gt=0, doc="n_f for infinite life")
+    fatigue_criterion: str = param("goodman", choices=("goodman", "gerber", "sines"), doc="Fatigue criterion with Zimmerli data")
+    buckling_safety_factor: float = param(1.0, unit="-", gt=0, doc="Largest deflection ≤ critical deflection / this (Eq. 32)")
+    clash_allowance: float = param(0.15, unit="-", ge=0, doc="Fractional overrun to solid ξ: L0 − Ls ≥ (1 + ξ) y_max")
+    min_spring_index: float = param(4.0, unit="-", gt=1, doc="Smallest D/d")
+    max_spring_index: float = param(12.0, unit="-", gt=1, doc="Largest D/d")
+    min_surge_ratio: float = param(0.0, unit="-", ge=0, doc="Surge frequency ≥ this × the cam's 1st harmonic × harmonics_considered (0 = off)")
+    max_friction_loss_J: float = param(math.inf, unit="J", gt=0, doc="Friction loss per cycle at most (ε-constraint of the Pareto sweep; inf = off)")
+
+
+@dataclasses.dataclass(frozen=True)
+class SolverConfig:
+    grid_step_deg: float = param(2.0, unit="deg", gt=0, le=10, doc="Crank step of the NLP's periodic dynamics")
+    verify_step_deg: float = param(0.5, unit="deg", gt=0, le=5, doc="Crank step of the independent re-simulation")
+    max_iter: int = param(3000, unit="-", ge=1, doc="IPOPT iteration limit")
+    tol: float = param(1e-8, unit="-", gt=0, doc="IPOPT tolerance")
+    friction_weight_rad_s_per_J: float = param(0.0, unit="rad/s/J", ge=0, doc="Objective = residual speed std + this × friction loss per cycle")
+    print_level: int = param(0, unit="-", ge=0, le=12, doc="IPOPT print level (progress is shown by balancecam's own iteration callback)")
+
+
+@dataclasses.dataclass(frozen=True)
+class DesignConfig:
+    lift: LiftConfig = section(LiftConfig, doc="Cam lift parametrisation.")
+    variables: VariablesConfig = section(VariablesConfig, doc="Decision variables; each may be bounded or fixed.")
+    constraints: ConstraintsConfig = section(ConstraintsConfig, doc="Constraint limits.")
+    solver: SolverConfig = section(SolverConfig, doc="Numerical settings.")
