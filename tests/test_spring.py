@@ -496,3 +496,40 @@ def test_numpy_casadi_agree(name, fn, argnames, kwargs, symtype):
     # and numpy broadcasting over arrays works
     arr = fn(*[np.full(3, v) for v in vals], **kwargs)
     np.testing.assert_allclose(np.broadcast_to(arr, (3,)), want, rtol=1e-12)
+
+
+def test_constraint_forms_drive_an_nlp_to_a_feasible_spring():
+    # Integration: a minimum-mass music-wire spring for 250-700 N built only from
+    # the g >= 0 forms, solved by IPOPT, then checked by the separately coded
+    # numeric report. Active constraints must sit on their limits (1e-6: IPOPT's
+    # tolerance) and no design-range warning may appear.
+    mat = s.get_material("music_wire")
+    G, E, rho = mat.shear_modulus_Pa, mat.youngs_modulus_Pa, mat.density_kg_m3
+    x = ca.SX.sym("x", 4)
+    d, D, Na, L0 = x[0], x[1], x[2], x[3]
+    f_min, f_max = 250.0, 700.0
+    y_max = f_max / s.rate(d, D, Na, G)
+    st = s.material_strengths(d, mat)
+    g = ca.vertcat(
+        s.static_stress_margin(f_max, d, D, st["torsional_yield_Pa"]),
+        s.solid_stress_margin(d, D, Na, L0, G, st["torsional_yield_Pa"]),
+        s.fatigue_margin(f_min, f_max, d, D, st["shear_ultimate_Pa"], safety=1.1),
+        s.clash_margin(y_max, d, Na, L0),
+        *s.buckling_margins(y_max, L0, D, E, G, 0.5),
+        *s.index_margins(d, D), *s.active_coils_margins(Na))
+    d_lo, d_hi = s.wire_diameter_bounds(mat)
+    nlp = {"x": x, "f": 1e3 * s.wire_mass(d, D, s.total_coils(Na), rho), "g": g}
+    solver = ca.nlpsol("spring", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": 0,
+                                                "ipopt.sb": "yes"})
+    sol = solver(x0=[4e-3, 30e-3, 8, 0.1], lbx=[d_lo, 5e-3, 2, 0.01], ubx=[d_hi, 0.1, 20, 0.3],
+                 lbg=0, ubg=ca.inf)
+    assert solver.stats()["success"]
+    geo = s.SpringGeometry("music_wire", "squared-ground", *np.array(sol["x"]).ravel())
+    r = s.spring_report(geo, min_force_N=f_min, max_force_N=f_max)
+    assert r["warnings"] == []
+    assert r["static_safety_factor"] >= 1 - 1e-6
+    assert r["solid_safety_factor"] >= 1.2 * (1 - 1e-6)
+    assert r["fatigue_safety_factor"] >= 1.1 * (1 - 1e-6)
+    assert r["clash_allowance"] >= 0.15 * (1 - 1e-5)
+    # minimum mass pushes the solid-stress limit active
+    np.testing.assert_allclose(r["solid_safety_factor"], 1.2, rtol=1e-5)

@@ -1254,6 +1254,7 @@ class SpringGeometry:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
                 raise UserError(f"{name} must be a positive number, got {v!r}")
+            object.__setattr__(self, name, float(v))
         if self.spring_index <= 1.0:
             raise UserError(
                 f"spring index C = D/d = {self.spring_index:.3g} must be above 1 "
@@ -1306,6 +1307,11 @@ class SpringGeometry:
     @property
     def alpha(self) -> float:
         return end_condition_constant(self.end_support)
+
+
+def _below(value, limit, rtol=1e-6):
+    """``value < limit`` beyond a relative tolerance, so an optimiser's active bound does not warn."""
+    return value < limit - rtol * abs(limit)
 
 
 def _nan_to_none(x):
@@ -1405,34 +1411,34 @@ def spring_report(geometry: SpringGeometry, *, min_force_N=None, max_force_N=Non
 
     warnings = []
     d_lo, d_hi = mat.diameter_range_m
-    if not d_lo <= d <= d_hi:
+    if _below(d, d_lo) or _below(d_hi, d):
         warnings.append(f"wire diameter {d / MM:g} mm is outside the {mat.key} data range "
                         f"{d_lo / MM:g}-{d_hi / MM:g} mm: strength extrapolated")
     if d > ZIMMERLI_MAX_DIAMETER_M:
         warnings.append(f"wire diameter {d / MM:g} mm is above the "
                         f"{ZIMMERLI_MAX_DIAMETER_M / MM:g} mm of the Zimmerli fatigue data")
-    if not index_range[0] <= C <= index_range[1]:
+    if _below(C, index_range[0]) or _below(index_range[1], C):
         warnings.append(f"spring index {C:.3g} outside the recommended "
                         f"{index_range[0]:g}-{index_range[1]:g}")
-    if not coils_range[0] <= Na <= coils_range[1]:
+    if _below(Na, coils_range[0]) or _below(coils_range[1], Na):
         warnings.append(f"active coils {Na:g} outside the recommended "
                         f"{coils_range[0]:g}-{coils_range[1]:g}")
-    if y_max > y_solid:
+    if _below(y_solid, y_max):
         warnings.append(f"maximum deflection {y_max * 1e3:.4g} mm exceeds the "
                         f"{y_solid * 1e3:.4g} mm to solid: the spring closes")
-    xi = y_solid / y_max - 1.0
-    if xi < overrun:
+    xi = float(y_solid / y_max - 1.0)
+    if _below(xi, overrun):
         warnings.append(f"clash allowance {xi:.3g} below the recommended {overrun:g} "
                         "(force at solid / max force - 1)")
     n_static = s_sy / tau_max
     n_solid = s_sy / tau_solid
-    if n_static < 1.0:
+    if _below(n_static, 1.0):
         warnings.append(f"static safety factor at max force {n_static:.3g} below 1: the spring yields")
-    if n_solid < solid_safety:
+    if _below(n_solid, solid_safety):
         warnings.append(f"static safety factor at solid {n_solid:.3g} below {solid_safety:g}: "
                         "the spring takes a set when closed")
     n_f = fatigue[fatigue_criterion]
-    if n_f < 1.0:
+    if _below(n_f, 1.0):
         warnings.append(f"fatigue safety factor ({fatigue_criterion}) {n_f:.3g} below 1: "
                         "no infinite life")
     if y_cr is not None and y_max >= y_cr:
