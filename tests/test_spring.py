@@ -306,11 +306,11 @@ def test_material_table_si_matches_us_column(key):
 
 def test_stainless_bands_continuous_and_smooth_choice():
     mat = s.get_material("stainless_302")
-    for edge in (2.5e-3, 5.0e-3):
-        lo = s.tensile_strength(edge, mat.bands[0 if edge < 3e-3 else 1].A_MPa_mm,
-                                mat.bands[0 if edge < 3e-3 else 1].m)
-        hi = mat.band(edge + 1e-9)
-        hi = s.tensile_strength(edge, hi.A_MPa_mm, hi.m)
+    for below, above in zip(mat.bands[:-1], mat.bands[1:]):
+        edge = below.d_max_m
+        assert above.d_min_m == edge
+        lo = s.tensile_strength(edge, below.A_MPa_mm, below.m)
+        hi = s.tensile_strength(edge, above.A_MPa_mm, above.m)
         np.testing.assert_allclose(lo, hi, rtol=1e-2)   # table rows meet within 1 %
     d = np.linspace(0.3e-3, 10e-3, 200)
     table = s.material_tensile_strength(d, mat)

@@ -39,7 +39,6 @@ from .errors import UserError
 MM = 1e-3
 GPA = 1e9
 MPA = 1e6
-STANDARD_GRAVITY = 9.80665  # [m/s^2], only to convert weights in tests and docs
 
 
 @dataclasses.dataclass(frozen=True)
