@@ -630,7 +630,7 @@ def smoothing_factor(harmonic, width, kind="box", period=TWO_PI):
     return o.exp(-0.5 * (k * sigma) ** 2)
 
 
-def smoothing_matrix(n_samples, width, kind="box", period=TWO_PI):
+def smoothing_matrix(n_samples, width, kind="box", period=TWO_PI, shift=0.0):
     r"""Circulant matrix that smooths a periodic sequence of ``n_samples`` equally spaced values.
 
     Parameters
@@ -641,6 +641,10 @@ def smoothing_matrix(n_samples, width, kind="box", period=TWO_PI):
         Kernel width [unit of ``period``], see :func:`smoothing_factor`.
     kind : {"box", "gaussian"}
     period : float, default 2*pi
+    shift : float, default 0
+        Kernel centre relative to the output sample [unit of ``period``]:
+        ``y(t) = mean of x over [t + shift - w/2, t + shift + w/2]`` for the
+        box. MATLAB's even ``movmean`` window is centred at ``shift = -step/2``.
 
     Returns
     -------
@@ -651,23 +655,25 @@ def smoothing_matrix(n_samples, width, kind="box", period=TWO_PI):
 
     Notes
     -----
-    :math:`S_{jk} = \frac1N\sum_n c_n H_n(w)\cos(n(\theta_j-\theta_k))` with
-    :math:`c_0 = 1`, :math:`c_n = 2` for :math:`0<n<N/2` and :math:`c_{N/2} = 1`.
+    :math:`S_{jk} = \frac1N\sum_n c_n H_n(w)\cos(k_n(t_j - t_k + \delta))`,
+    :math:`k_n = 2\pi n/P`, with :math:`c_0 = 1`, :math:`c_n = 2` for
+    :math:`0<n<N/2` and :math:`c_{N/2} = 1`.
     """
     n = int(n_samples)
     idx = np.arange(n)
-    lag = TWO_PI * (idx[:, None] - idx[None, :]) / n
+    lag = TWO_PI * (idx[:, None] - idx[None, :]) / n + TWO_PI * shift / period
+    sym = is_symbolic(width)
     s = np.full((n, n), 1.0 / n)
-    if is_symbolic(width):
+    if sym:
         s = ca.DM(s)
     for h in range(1, n // 2 + 1):
         c = 1.0 if (n % 2 == 0 and h == n // 2) else 2.0
         base = c / n * np.cos(h * lag)
-        s = s + (ca.DM(base) if is_symbolic(width) else base) * smoothing_factor(h, width, kind, period)
+        s = s + (ca.DM(base) if sym else base) * smoothing_factor(h, width, kind, period)
     return s
 
 
-def smooth_periodic(x, width, kind="box", period=TWO_PI):
+def smooth_periodic(x, width, kind="box", period=TWO_PI, shift=0.0):
     """Smooth a periodic sequence with a continuous box or Gaussian kernel.
 
     Parameters
@@ -679,6 +685,8 @@ def smooth_periodic(x, width, kind="box", period=TWO_PI):
         crank steps is ``width = radians(120)`` with ``period = radians(720)``.
     kind : {"box", "gaussian"}
     period : float, default 2*pi
+    shift : float, default 0
+        Kernel centre offset [unit of ``period``], see :func:`smoothing_matrix`.
 
     Returns
     -------
@@ -687,13 +695,17 @@ def smooth_periodic(x, width, kind="box", period=TWO_PI):
     """
     if is_symbolic(x, width):
         n = x.shape[0] if hasattr(x, "shape") else len(x)
-        return _matvec(smoothing_matrix(n, width, kind, period), x)
+        return _matvec(smoothing_matrix(n, width, kind, period, shift), x)
     x = np.asarray(x, dtype=float)
     if not width > 0:
         raise UserError(f"smoothing width: must be > 0, got {width}")
     spec = np.fft.rfft(x)
-    h = np.ones(spec.size)
-    h[1:] = smoothing_factor(np.arange(1, spec.size), width, kind, period)
+    harm = np.arange(spec.size)
+    h = np.ones(spec.size, dtype=complex)
+    h[1:] = smoothing_factor(harm[1:], width, kind, period)
+    h *= np.exp(1j * TWO_PI * harm * shift / period)
+    if x.size % 2 == 0:  # the Nyquist term of real samples keeps only its cosine part
+        h[-1] = h[-1].real
     return np.fft.irfft(spec * h, n=x.size)
 
 
@@ -858,7 +870,8 @@ def thesis_cam(crank_angle_deg, torque_Nm, spring_rate, preload, initial_radius,
     smoothing : {"movmean", "box", "gaussian", "none"}
         ``"movmean"``: the discrete moving average (MATLAB convention);
         ``"box"``/``"gaussian"``: :func:`smooth_periodic` of width
-        ``window_points * step_deg``.
+        ``window_points * step_deg``, centred where ``movmean`` centres its
+        window (half a step early for an even window).
     movmean_endpoints : {"periodic", "shrink"}
         Endpoint handling of ``"movmean"`` (MATLAB's default is ``"shrink"``).
 
@@ -894,7 +907,9 @@ def thesis_cam(crank_angle_deg, torque_Nm, spring_rate, preload, initial_radius,
     if smoothing == "movmean":
         t = moving_average(t, window_points, movmean_endpoints)
     elif smoothing in SMOOTHING_KINDS:
-        t = smooth_periodic(t, window_points * step_deg, smoothing, cycle)
+        # centred like MATLAB's movmean: half a step early for an even window
+        shift = -0.5 * step_deg if int(window_points) % 2 == 0 else 0.0
+        t = smooth_periodic(t, window_points * step_deg, smoothing, cycle, shift)
     mean = float(np.mean(t)) if subtract_mean else 0.0
     t = np.append(t - mean, t[0] - mean)  # i = 0..N, T_N = T_0
     t_cam = t * (gear_ratio if torque_convention == "energy" else 1.0)
