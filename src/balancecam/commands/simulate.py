@@ -1,0 +1,54 @@
+"""``balancecam simulate``: the engine's torque and crank speed over one cycle."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..errors import UserError
+
+
+def register(subparsers):
+    p = subparsers.add_parser(
+        "simulate", help="engine torque components and crank speed over one cycle",
+        description="Run the engine model of PROBLEM.toml ([engine] section) and the periodic crank speed; "
+                    "write engine.csv, summary.json and plots (pressure, p–V, torque, speed).")
+    p.add_argument("problem", metavar="PROBLEM.toml", help="problem file")
+    p.add_argument("--out", metavar="DIR", help="result folder (default: results/<problem name>/)")
+    p.add_argument("--flywheel-scale", type=float, metavar="X",
+                   help="multiply the flywheel inertia by X (1 = as given, 0 = none); overrides engine.flywheel_scale")
+    p.add_argument("--flywheel-study", action="store_true",
+                   help="also simulate flywheel scales 1.0, 0.8, 0.6, 0.4, 0.2 and 0 (thesis Fig. 57–58)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..problem import load_problem
+    from ..simulate import flywheel_study, simulate, write_simulation
+
+    if args.flywheel_scale is not None and not args.flywheel_scale >= 0.0:
+        raise UserError(f"--flywheel-scale: must be ≥ 0, got {args.flywheel_scale:g}")
+    problem = load_problem(args.problem)
+    out = Path(args.out) if args.out else Path("results") / problem.name
+    print(f"simulating {problem.name} ...", file=sys.stderr)
+    result = simulate(problem, flywheel_scale=args.flywheel_scale)
+    study = None
+    if args.flywheel_study:
+        print("flywheel study: scales 1.0 0.8 0.6 0.4 0.2 0.0 ...", file=sys.stderr)
+        study = flywheel_study(problem)
+    write_simulation(result, out, study=study)
+    s = result.summary
+    if s["stalled"]:
+        print(f"{problem.name}: stalls at {s['stall_angle_deg']:.1f}° crank (inertia {s['inertia_kg_m2']:.4g} kg m²)")
+    else:
+        print(f"{problem.name}: peak pressure {s['peak_pressure_Pa'] / 1e5:.1f} bar at {s['peak_pressure_deg']:.0f}°, "
+              f"total torque peak {s['total_torque_peak_Nm']:.1f} N m, speed {s['omega_min_rad_s']:.1f}–"
+              f"{s['omega_max_rad_s']:.1f} rad/s (std {s['omega_std_rad_s']:.2f}, Cs {s['speed_fluctuation_coefficient']:.4f})")
+    if study:
+        for r in study:
+            t = r.summary
+            state = f"stalls at {t['stall_angle_deg']:.0f}°" if t["stalled"] else \
+                f"min {t['omega_min_rad_s']:.1f} rad/s, std {t['omega_std_rad_s']:.2f}"
+            print(f"  flywheel ×{t['flywheel_scale']:g}: {state}")
+    print(f"wrote {out}/")
+    return 0

@@ -1,0 +1,178 @@
+"""Resistive torques: valve train (thesis Eq. 13–15), oil dipper (Eq. 16) and
+friction (Eq. 17–21). Positive torque drives the crank; these are mostly negative.
+
+All torques are referred to the crankshaft. Energy, not torque, is invariant
+across the 2:1 camshaft drive: a camshaft torque is ``gear_ratio`` times the
+crank torque for the same work per cycle.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._backend import ops
+from . import kinematics
+from .cycles import forward_distance_deg
+
+
+def _harmonic(u):
+    return 0.5 * (1.0 - np.cos(2 * np.pi * u)), np.pi * np.sin(2 * np.pi * u)
+
+
+def _cycloidal(u):
+    v = np.where(u <= 0.5, 2 * u, 2 * (1 - u))
+    sign = np.where(u <= 0.5, 1.0, -1.0)
+    return v - np.sin(2 * np.pi * v) / (2 * np.pi), sign * 2 * (1 - np.cos(2 * np.pi * v))
+
+
+def _polynomial345(u):
+    v = np.where(u <= 0.5, 2 * u, 2 * (1 - u))
+    sign = np.where(u <= 0.5, 1.0, -1.0)
+    return 10 * v ** 3 - 15 * v ** 4 + 6 * v ** 5, sign * 2 * (30 * v ** 2 - 60 * v ** 3 + 30 * v ** 4)
+
+
+#: Normalised lift laws f(u), df/du on u ∈ [0, 1] (rise to 1 at u = ½, back to 0 at u = 1).
+#: harmonic: ½(1 − cos 2πu); cycloidal and 3-4-5 polynomial: rise on [0, ½], mirrored return
+#: (Norton, *Cam Design and Manufacturing Handbook*, ch. 3). Cycloidal and 3-4-5
+#: have zero velocity and acceleration at the ends.
+LIFT_LAWS = {"harmonic": _harmonic, "cycloidal": _cycloidal, "polynomial-345": _polynomial345}
+
+
+def valve_lift(theta_deg, open_deg, close_deg, max_lift_m, law="cycloidal", period_deg=720.0):
+    """Valve lift and its crank-angle derivative over the open window.
+
+    Parameters
+    ----------
+    theta_deg : array_like
+        Crank angle [deg].
+    open_deg, close_deg : float
+        Start and end of lift [deg]; ``close_deg - open_deg`` is the duration.
+    max_lift_m : float
+        Peak valve lift [m] (cam lift × rocker ratio).
+    law : str
+        A key of :data:`LIFT_LAWS`.
+    period_deg : float
+        Period of the valve pattern [deg].
+
+    Returns
+    -------
+    lift : ndarray [m]
+    dlift_dtheta : ndarray [m/rad]
+    """
+    try:
+        fn = LIFT_LAWS[law]
+    except KeyError:
+        raise ValueError(f"unknown lift law {law!r}; known: {', '.join(LIFT_LAWS)}") from None
+    duration = close_deg - open_deg
+    u = forward_distance_deg(theta_deg, open_deg, period_deg) / duration
+    inside = u < 1.0
+    uc = np.where(inside, u, 0.0)
+    f, df = fn(uc)
+    lift = np.where(inside, max_lift_m * f, 0.0)
+    dlift = np.where(inside, max_lift_m * df / math.radians(duration), 0.0)
+    return lift, dlift
+
+
+def valve_spring_torque(lift_m, dlift_dtheta_m_rad, stiffness_N_m, preload_N):
+    """Crank torque of one valve spring (thesis Eq. 13–15), positive driving [N m].
+
+    Parameters
+    ----------
+    lift_m : array_like
+        Valve lift δ [m].
+    dlift_dtheta_m_rad : array_like
+        dδ/dθ per crank radian [m/rad].
+    stiffness_N_m : float
+        Spring rate k [N/m].
+    preload_N : float
+        Installed spring force P [N].
+
+    Notes
+    -----
+    Eq. 13 :math:`F = k\\delta + P`; the rocker balance Eq. 14 and the cam
+    torque Eq. 15 together state, by virtual work for a frictionless quasi-static
+    train, :math:`T_{crank}\\,d\\theta = -F\\,d\\delta`, so
+    :math:`T = -(k\\delta + P)\\,d\\delta/d\\theta` whatever the rocker ratio
+    (the ratio enters through the lift: valve lift = cam lift × r_b/r_a).
+    The spring returns on closing what it took on opening: :math:`\\oint T d\\theta = 0`.
+    """
+    return -(stiffness_N_m * lift_m + preload_N) * dlift_dtheta_m_rad
+
+
+def dipper_torque_coefficient(theta_rad, crank_radius_m, length_m, thickness_m, oil_density_kg_m3,
+                              drag_coefficient):
+    """Oil-dipper drag torque per ω² (thesis Eq. 16) [N m s²].
+
+    :math:`T = -\\tfrac12\\rho(\\omega r|\\sin(\\theta/2)|)^2 C_d\\,l\\,t\\,r`; written
+    with :math:`\\sin^2(\\theta/2) = (1-\\cos\\theta)/2` so it is smooth and
+    polynomial in ω. Zero at TDC, largest at BDC (dipper in the oil).
+
+    Parameters
+    ----------
+    theta_rad : array_like or casadi expression [rad]
+    crank_radius_m, length_m, thickness_m : float [m]
+    oil_density_kg_m3 : float [kg/m³]
+    drag_coefficient : float [-]
+    """
+    o = ops(theta_rad)
+    r = crank_radius_m
+    return -0.5 * oil_density_kg_m3 * r * r * 0.5 * (1 - o.cos(theta_rad)) * drag_coefficient \
+        * length_m * thickness_m * r
+
+
+def piston_side_force(axial_force_N, theta_rad, crank_radius_m, rod_length_m, method="exact"):
+    """Side force of the piston on the liner, N = F tan β (thesis Eq. 17) [N].
+
+    Parameters
+    ----------
+    axial_force_N : array_like
+        Force on the piston pin along the cylinder axis (gas plus reciprocating inertia) [N].
+    theta_rad : array_like [rad]
+    crank_radius_m, rod_length_m : float [m]
+    method : {"exact", "series"}; the series is Eq. 17 as printed.
+    """
+    return axial_force_N * kinematics.rod_angle_tangent(theta_rad, crank_radius_m, rod_length_m, method)
+
+
+def piston_viscous_friction_coefficient(theta_rad, crank_radius_m, rod_length_m, coefficient_N_s_m,
+                                        method="exact"):
+    """Hydrodynamic piston friction torque per ω (thesis Eq. 18) [N m s].
+
+    :math:`F_\\mu = C_{pc}\\dot x` opposes the piston; its power
+    :math:`F_\\mu\\dot x` is taken from the crank, so
+    :math:`T = -C_{pc}\\,\\omega\\,(dx/d\\theta)^2`.
+    """
+    v = kinematics.piston_velocity_factor(theta_rad, crank_radius_m, rod_length_m, method)
+    return -coefficient_N_s_m * v * v
+
+
+def piston_dry_friction_torque(side_force_N, theta_rad, crank_radius_m, rod_length_m, coefficient,
+                               method="exact"):
+    """Dry (Coulomb) piston friction torque (thesis Eq. 19) [N m].
+
+    :math:`F_u = \\mu|N|\\,\\mathrm{sign}(\\dot x)`, so
+    :math:`T = -\\mu|N|\\,|dx/d\\theta|` (independent of ω for a given side force).
+    Eq. 19 as printed omits the coefficient μ; it is restored here.
+    NumPy only (uses ``abs``): it is frozen at the nominal speed in the model.
+    """
+    v = kinematics.piston_velocity_factor(theta_rad, crank_radius_m, rod_length_m, method)
+    return -coefficient * np.abs(side_force_N) * np.abs(v)
+
+
+def conrod_bearing_friction_coefficient(theta_rad, crank_radius_m, rod_length_m, coefficient_N_m_s,
+                                        method="exact"):
+    """Conrod (big-end) bearing friction torque per ω (thesis Eq. 20) [N m s].
+
+    The bearing turns at the relative speed :math:`\\dot\\phi = \\omega(1 - d\\beta/d\\theta)`
+    between crank and rod; the moment :math:`M_y = C_{km}\\dot\\phi` dissipates
+    :math:`M_y\\dot\\phi`, so :math:`T = -C_{km}\\,\\omega\\,(1 - d\\beta/d\\theta)^2`.
+    """
+    rel = 1 - kinematics.rod_angular_rate_factor(theta_rad, crank_radius_m, rod_length_m, method)
+    return -coefficient_N_m_s * rel * rel
+
+
+def main_bearing_friction_coefficient(coefficient_N_m_s):
+    """Main-bearing friction torque per ω, :math:`T = -C_{cb}\\omega` (thesis Eq. 21) [N m s]."""
+    return -coefficient_N_m_s

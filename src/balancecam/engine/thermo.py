@@ -1,0 +1,346 @@
+"""Single-zone thermodynamic cycle (thesis §3.2.3–3.2.6, Eq. 6, 60–101).
+
+The cylinder gas is one ideal gas with constant ratio of specific heats γ.
+With valves closed the first law over one crank step, trapezoidal in the
+work term, is the thesis' Eq. 6:
+
+.. math::
+
+    p_i = \\frac{2(\\delta Q_f - \\delta Q - \\delta Q_{vap})
+                 + p_{i-1}\\left(\\tfrac{\\gamma+1}{\\gamma-1}V_{i-1} - V_i\\right)}
+                {\\tfrac{\\gamma+1}{\\gamma-1}V_i - V_{i-1}},
+
+which is exactly :math:`\\Delta(pV)/(\\gamma-1) + \\tfrac12(p_i+p_{i-1})\\Delta V = \\delta Q_{net}`:
+energy is conserved step by step with the trapezoidal work (tested).
+With a valve open the gas exchange is lumped: after the piston's adiabatic
+step the pressure relaxes towards the manifold pressure(s) with a time
+constant expressed in crank degrees (a linearised orifice; see
+:func:`gas_exchange_relaxation`). This is the "intake and exhaust at manifold
+pressures between the valve events" of issue 2 with a finite flow rate, so the
+pressure dips below the manifold during the fastest piston motion (Fig. 47).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .cycles import forward_distance_deg
+
+#: Annand radiation constant as the thesis gives it (Eq. 96) [W/(m² K⁴)].
+ANNAND_RADIATION_CONSTANT = 4.25e-9
+
+
+def first_law_step(p_prev, v_prev, v, heat_J, gamma):
+    """Cylinder pressure after one crank step of a closed system (thesis Eq. 6) [Pa].
+
+    Parameters
+    ----------
+    p_prev : float or ndarray
+        Pressure at the previous step [Pa].
+    v_prev, v : float or ndarray
+        Volume at the previous and current step [m³].
+    heat_J : float or ndarray
+        Net heat added to the gas during the step, δQ_f − δQ − δQ_vap [J].
+    gamma : float
+        Ratio of specific heats [-].
+    """
+    g = (gamma + 1.0) / (gamma - 1.0)
+    return (2.0 * heat_J + p_prev * (g * v_prev - v)) / (g * v - v_prev)
+
+
+def relative_air_fuel_ratio(air_fuel_ratio, stoichiometric_air_fuel_ratio=14.7):
+    """λ = AFR / AFR_stoich (thesis Eq. 64) [-]."""
+    return air_fuel_ratio / stoichiometric_air_fuel_ratio
+
+
+def combustion_efficiency(lam, max_efficiency=0.9):
+    """Combustion efficiency of gasoline against λ (thesis Eq. 65) [-].
+
+    :math:`\\eta_c = \\eta_{c,max}(-1.6082 + 4.6509\\lambda - 2.0764\\lambda^2)`,
+    a fit to measured data valid for 0.75 ≤ λ ≤ 1.2 (Ferguson & Kirkpatrick,
+    thesis ref. [62]); :math:`\\eta_{c,max}` ≈ 0.9 for SI engines on gasoline.
+    """
+    return max_efficiency * (-1.6082 + 4.6509 * lam - 2.0764 * lam * lam)
+
+
+#: Range of λ over which Eq. 65 is a fit to data.
+COMBUSTION_EFFICIENCY_LAMBDA_RANGE = (0.75, 1.2)
+
+
+def trapped_air_mass(pressure_Pa, displaced_volume_m3, temperature_K, gas_constant_J_kgK=287.0):
+    """Air inducted per cycle, m_air = p₁ V_d / (R T₁) (thesis Eq. 61) [kg]."""
+    return pressure_Pa * displaced_volume_m3 / (gas_constant_J_kgK * temperature_K)
+
+
+def wiebe_burned_fraction(theta_deg, start_deg, duration_deg, a=5.0, m=2.0):
+    """Mass fraction burned (thesis Eq. 87) [-].
+
+    :math:`x_b = 1 - \\exp(-a((\\theta-\\theta_{ic})/\\Delta\\theta)^{m+1})` for
+    θ ≥ θ_ic, 0 before. Eq. 87 is used beyond θ_ic + Δθ as well (x_b → 1;
+    at the nominal end 1 − e^{−a} has burned).
+
+    Parameters
+    ----------
+    theta_deg : array_like
+        Crank angle [deg], measured on the same axis as ``start_deg`` (not wrapped).
+    start_deg, duration_deg : float
+        Start θ_ic and duration Δθ of combustion [deg].
+    a, m : float
+        Wiebe efficiency and form factors [-] (thesis: 5 and 2).
+    """
+    u = np.maximum((np.asarray(theta_deg, dtype=float) - start_deg) / duration_deg, 0.0)
+    return 1.0 - np.exp(-a * u ** (m + 1.0))
+
+
+def gas_viscosity(temperature_K):
+    """Cylinder-gas (air) dynamic viscosity (thesis Eq. 93) [Pa s]."""
+    T = temperature_K
+    return 7.457e-6 + 4.1547e-8 * T - 7.4793e-12 * T * T
+
+
+def gas_conductivity(temperature_K):
+    """Cylinder-gas (air) thermal conductivity (thesis Eq. 95) [W/(m K)]."""
+    T = temperature_K
+    return 6.1944e-3 + 7.3814e-5 * T - 1.2491e-8 * T * T
+
+
+def mean_piston_speed(stroke_m, speed_rpm):
+    """Mean piston speed 2·stroke·N/60 (thesis Eq. 92) [m/s]."""
+    return 2.0 * stroke_m * speed_rpm / 60.0
+
+
+def annand_convection_coefficient(pressure_Pa, temperature_K, bore_m, mean_piston_speed_m_s,
+                                  a_nu=0.49, gas_constant_J_kgK=287.0):
+    """Annand convective heat-transfer coefficient (thesis Eq. 89–94) [W/(m² K)].
+
+    :math:`Nu = a\\,Re^{0.7}`, :math:`Re = \\rho \\bar V_p B/\\mu`,
+    :math:`\\rho = p/(RT)`, :math:`C_h = C_k Nu / B`.
+    """
+    rho = pressure_Pa / (gas_constant_J_kgK * temperature_K)
+    re = rho * mean_piston_speed_m_s * bore_m / gas_viscosity(temperature_K)
+    return gas_conductivity(temperature_K) * a_nu * re ** 0.7 / bore_m
+
+
+def annand_radiation_coefficient(temperature_K, wall_temperature_K):
+    """Annand radiative coefficient (thesis Eq. 96) [W/(m² K)].
+
+    :math:`C_r = c(T^4 - T_w^4)/(T - T_w)`, evaluated as
+    :math:`c(T^2 + T_w^2)(T + T_w)` (the same, without the 0/0 at T = T_w).
+    """
+    T, Tw = temperature_K, wall_temperature_K
+    return ANNAND_RADIATION_CONSTANT * (T * T + Tw * Tw) * (T + Tw)
+
+
+def ideal_otto_efficiency(compression_ratio, gamma):
+    """Air-standard Otto efficiency 1 − ε^(1−γ) (thesis §2.2.3.1, Eq. 67–80) [-]."""
+    return 1.0 - compression_ratio ** (1.0 - gamma)
+
+
+def gas_exchange_relaxation(step_deg, open_flags, manifold_pressures_Pa, flow_constants_deg):
+    """Target pressure and decay factor of the lumped gas exchange over one step.
+
+    Each open valve ``k`` drives the cylinder pressure towards its manifold
+    pressure :math:`p_k` at a rate :math:`1/\\theta_k` per crank degree:
+    :math:`dp/d\\theta = \\sum_k (p_k - p)/\\theta_k` (a linearised orifice).
+    Over a step Δθ this integrates exactly to
+    :math:`p = p_t + (p^* - p_t)e^{-\\Delta\\theta\\sum 1/\\theta_k}` with
+    :math:`p_t = \\sum (p_k/\\theta_k) / \\sum (1/\\theta_k)`, where p* is the
+    pressure after the piston's adiabatic step. A constant of 0 means the
+    pressure equals the manifold's at once.
+
+    Returns
+    -------
+    target_Pa : float
+    decay : float
+        Factor multiplying (p* − p_t), in [0, 1).
+    """
+    rates = []
+    for is_open, theta_k in zip(open_flags, flow_constants_deg):
+        if is_open:
+            rates.append(math.inf if theta_k <= 0.0 else 1.0 / theta_k)
+    if any(math.isinf(r) for r in rates):
+        inst = [p for o, p, t in zip(open_flags, manifold_pressures_Pa, flow_constants_deg) if o and t <= 0]
+        return sum(inst) / len(inst), 0.0
+    total = sum(rates)
+    target = sum(r * p for r, p in zip(rates, [p for o, p in zip(open_flags, manifold_pressures_Pa) if o])) / total
+    return target, math.exp(-step_deg * total)
+
+
+def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg, omega_rad_s,
+                      gamma, gas_constant_J_kgK, charge_temperature_K, valve_windows, heat_release_J,
+                      vaporisation_J, heat_transfer=None, initial_pressure_Pa):
+    """Cylinder pressure over one cycle in periodic steady state.
+
+    Parameters
+    ----------
+    theta_deg : ndarray, shape (N,)
+        Uniform grid over the cycle [deg], θ[0] = 0, endpoint excluded.
+    volume_m3, wall_area_m2 : ndarray, shape (N,)
+        Cylinder volume and gas-side wall area (Eq. 99) at the grid angles.
+    cycle_deg, step_deg : float [deg]
+    omega_rad_s : float
+        Crank speed for the heat-transfer time step (Eq. 97) [rad/s].
+    gamma, gas_constant_J_kgK : float
+    charge_temperature_K : float
+        Temperature of the trapped charge at valve closure [K] (residual gas ignored).
+    valve_windows : list of (open_mask, manifold_pressure_Pa, flow_constant_deg)
+        One entry per valve/port; ``open_mask`` (shape (N,)) is True where the
+        valve is open during the step ending at that grid angle.
+    heat_release_J, vaporisation_J : ndarray, shape (N,)
+        Fuel heat δQ_f (Eq. 88) and vaporisation heat δQ_vap (Eq. 101) of the
+        step ending at each grid angle [J].
+    heat_transfer : dict or None
+        ``bore_m``, ``piston_speed_m_s``, ``a_nu``, ``wall_temperature_K``,
+        ``radiation`` (bool) for the Annand wall heat loss (Eq. 89–98); None = adiabatic.
+    initial_pressure_Pa : float
+        Pressure at θ = 0 to start the first of the two passes [Pa].
+
+    Returns
+    -------
+    dict of ndarray, shape (N,)
+        ``pressure_Pa``, ``temperature_K`` (NaN while a valve is open),
+        ``wall_heat_J`` (δQ of each step), ``trapped_mass_kg`` (per grid
+        point; NaN while open).
+
+    Notes
+    -----
+    The recurrence is run over two cycles from ``initial_pressure_Pa`` and the
+    second is returned, so the state at every event carries over from the
+    previous cycle (a combustion that straddles θ = 0, as in a two-stroke
+    firing at 360° ≡ 0°, is handled). The open phases forget the start value
+    within a few flow constants.
+    """
+    n = theta_deg.size
+    v = np.asarray(volume_m3, dtype=float)
+    v_prev = np.roll(v, 1)
+    g = (gamma + 1.0) / (gamma - 1.0)
+    num_coef = g * v_prev - v
+    den = g * v - v_prev
+    masks = [np.asarray(w[0], dtype=bool) for w in valve_windows]
+    any_open = np.zeros(n, dtype=bool)
+    for mk in masks:
+        any_open |= mk
+    # per-step exchange target and decay (only a few distinct combinations)
+    target = np.zeros(n)
+    decay = np.zeros(n)
+    cache = {}
+    for i in np.nonzero(any_open)[0]:
+        key = tuple(bool(mk[i]) for mk in masks)
+        if key not in cache:
+            cache[key] = gas_exchange_relaxation(step_deg, key, [w[1] for w in valve_windows],
+                                                 [w[2] for w in valve_windows])
+        target[i], decay[i] = cache[key]
+    dt = math.radians(step_deg) / omega_rad_s
+    R = gas_constant_J_kgK
+    ht = heat_transfer
+    if ht is not None:
+        a_nu, bore, vp, tw = ht["a_nu"], ht["bore_m"], ht["piston_speed_m_s"], ht["wall_temperature_K"]
+        rad = ANNAND_RADIATION_CONSTANT if ht["radiation"] else 0.0
+    p_out = np.empty(n)
+    t_out = np.full(n, np.nan)
+    q_out = np.zeros(n)
+    m_out = np.full(n, np.nan)
+    p = float(initial_pressure_Pa)
+    mass = p * v[0] / (R * charge_temperature_K)
+    was_open = bool(any_open[0])
+    qf = np.asarray(heat_release_J, dtype=float) - np.asarray(vaporisation_J, dtype=float)
+    vl, area = v.tolist(), np.asarray(wall_area_m2, dtype=float).tolist()
+    num_l, den_l, qf_l = num_coef.tolist(), den.tolist(), qf.tolist()
+    open_l, tgt_l, dec_l = any_open.tolist(), target.tolist(), decay.tolist()
+    for k in range(1, 2 * n + 1):
+        i = k % n
+        if open_l[i]:
+            p_star = p * num_l[i] / den_l[i]
+            p = tgt_l[i] + (p_star - tgt_l[i]) * dec_l[i]
+            was_open = True
+            q = 0.0
+        else:
+            if was_open:  # valves just closed at the previous grid point: trap the charge (Eq. 60)
+                mass = p * vl[i - 1] / (R * charge_temperature_K)
+                was_open = False
+            q = 0.0
+            if ht is not None:
+                T = p * vl[i - 1] / (mass * R)
+                rho = mass / vl[i - 1]
+                mu = 7.457e-6 + 4.1547e-8 * T - 7.4793e-12 * T * T
+                kc = 6.1944e-3 + 7.3814e-5 * T - 1.2491e-8 * T * T
+                hc = kc * a_nu * (rho * vp * bore / mu) ** 0.7 / bore
+                hr = rad * (T * T + tw * tw) * (T + tw)
+                q = (hc + hr) * (T - tw) * area[i - 1] * dt
+            p = (2.0 * (qf_l[i] - q) + p * num_l[i]) / den_l[i]
+        if k > n:
+            p_out[i] = p
+            q_out[i] = q
+            if not open_l[i]:
+                m_out[i] = mass
+                t_out[i] = p * vl[i] / (mass * R)
+    return {"pressure_Pa": p_out, "temperature_K": t_out, "wall_heat_J": q_out, "trapped_mass_kg": m_out}
+
+
+def firing_heat_release(theta_deg, *, cycle_deg, firing_tdc_deg, fuel_fractions, advance_deg, duration_deg,
+                        law, a, m, fuel_energy_J):
+    """Fuel heat released in each grid step (thesis Eq. 87–88) [J].
+
+    Parameters
+    ----------
+    theta_deg : ndarray, shape (N,)
+        Uniform cycle grid [deg].
+    cycle_deg : float
+    firing_tdc_deg : sequence of float
+        Firing TDC angles within the cycle [deg].
+    fuel_fractions : sequence of float
+        Share of ``fuel_energy_J`` burned at each firing [-].
+    advance_deg : float
+        Start of combustion before firing TDC, θ_TDC − θ_ic [deg] (negative = after TDC).
+    duration_deg : float
+        Combustion duration Δθ [deg] (Wiebe law).
+    law : {"wiebe", "instantaneous"}
+        ``instantaneous`` releases all the heat in the step ending at the first
+        grid angle at or after θ_ic (constant-volume heat addition for the
+        ideal Otto cycle when θ_ic is TDC).
+    a, m : float
+        Wiebe constants.
+    fuel_energy_J : float
+        η_c · m_fuel · Q_HV of a full charge [J] (Eq. 66, 88).
+
+    Returns
+    -------
+    dq : ndarray, shape (N,)
+        Heat released in the step ending at each grid angle [J]; cyclic.
+    """
+    step = theta_deg[1] - theta_deg[0]
+    dq = np.zeros(theta_deg.size)
+    for tdc, frac in zip(firing_tdc_deg, fuel_fractions):
+        start = tdc - advance_deg
+        d = forward_distance_deg(theta_deg, start, cycle_deg)  # degrees since combustion start
+        # the step (θ_i − h, θ_i] measured from the start: d_i − h may be negative (just started)
+        if law == "instantaneous":
+            hit = (d < step - 1e-9 * step)
+            xb, xb_prev = hit.astype(float), np.zeros_like(d)
+        else:
+            xb = wiebe_burned_fraction(d, 0.0, duration_deg, a, m)
+            xb_prev = wiebe_burned_fraction(d - step, 0.0, duration_deg, a, m)
+        dq += frac * fuel_energy_J * (xb - xb_prev)
+    return dq
+
+
+def vaporisation_heat(theta_deg, *, cycle_deg, windows, fuel_mass_kg, fuel_fractions, latent_heat_J_kg):
+    """Heat taken by fuel vaporisation in each grid step (thesis Eq. 100–101) [J].
+
+    The fuel vaporises at a constant rate per crank angle between the closing
+    of the valves (``windows[k][0]``) and the start of combustion
+    (``windows[k][1]``) of each firing: :math:`\\dot m_{vap} = m_{fuel}/\\theta_{vap}`.
+    """
+    step = theta_deg[1] - theta_deg[0]
+    out = np.zeros(theta_deg.size)
+    for (closed_deg, start_deg), frac in zip(windows, fuel_fractions):
+        span = (start_deg - closed_deg) % cycle_deg
+        if span <= 0.0:
+            continue
+        d = forward_distance_deg(theta_deg, closed_deg, cycle_deg)
+        # overlap of the step (d − h, d] with (0, span]
+        overlap = np.clip(np.minimum(d, span) - np.maximum(d - step, 0.0), 0.0, None)
+        out += frac * fuel_mass_kg * latent_heat_J_kg * overlap / span
+    return out
