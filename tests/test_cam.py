@@ -146,9 +146,10 @@ def test_periodic_spline_matches_scipy(uniform):
     ref = CubicSpline(np.append(knots, knots[0] + 2 * np.pi), np.append(y, y[0]), bc_type="periodic")
     phi = np.linspace(-3, 9, 500)
     pw = np.mod(phi - knots[0], 2 * np.pi) + knots[0]
-    for k, val in enumerate(sp.evaluate(y, phi)):
+    for k, (val, mat) in enumerate(zip(sp.evaluate(y, phi), sp.matrices(phi))):
         # same spline by a second implementation; rounding only (values O(1), derivatives O(100))
         np.testing.assert_allclose(val, ref(pw, k), atol=1e-10)
+        np.testing.assert_allclose(mat @ y, ref(pw, k), atol=1e-10)  # the NLP's operator form
     np.testing.assert_allclose(sp.fit(knots, y), y, atol=1e-12)
 
 

@@ -433,8 +433,27 @@ class PeriodicSpline:
         """Lift and derivatives ``(s, s', s'', s''')`` at ``phi`` for knot ``values``.
 
         ``values`` may be a NumPy vector or a CasADi column; ``phi`` is numeric.
+        Numeric values take a direct path (no dense matrices), same numbers.
         """
-        return tuple(_matvec(m, values) for m in self.matrices(phi))
+        if is_symbolic(values):
+            return tuple(_matvec(m, values) for m in self.matrices(phi))
+        k = np.asarray(self.knots)
+        n = k.size
+        y = np.asarray(values, dtype=float).ravel()
+        kop, h = self._second_derivative_operator()
+        m = kop @ y
+        p = np.asarray(phi, dtype=float)
+        pw = np.mod(p - k[0], TWO_PI) + k[0]
+        j = np.clip(np.searchsorted(k, pw, side="right") - 1, 0, n - 1)
+        jp = (j + 1) % n
+        hj = h[j]
+        t = (pw - k[j]) / hj
+        u = 1.0 - t
+        s = u * y[j] + t * y[jp] + hj**2 / 6.0 * ((u**3 - u) * m[j] + (t**3 - t) * m[jp])
+        s1 = (y[jp] - y[j]) / hj + hj / 6.0 * (-(3.0 * u**2 - 1.0) * m[j] + (3.0 * t**2 - 1.0) * m[jp])
+        s2 = u * m[j] + t * m[jp]
+        s3 = (m[jp] - m[j]) / hj
+        return s, s1, s2, s3
 
     def fit(self, phi, s):
         """Knot values of the spline that interpolates (or least-squares fits) ``s(phi)`` [m]."""

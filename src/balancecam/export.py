@@ -646,14 +646,15 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
     Returns
     -------
     dict
-        ``files`` written and the drawing ``info`` (deviation etc.).
+        ``files`` written, the drawing ``info`` (deviation etc.) and the
+        ``cam_drawing`` (:class:`CamDrawing`, ``None`` without DXF/SVG).
     """
     out = Path(out_dir)
     formats = tuple(formats)
     bad = [f for f in formats if f not in FORMATS]
     if bad:
         raise UserError(f"format: {bad[0]!r} is not one of {FORMATS + ('all',)}")
-    files, info = [], {}
+    files, info, drw = [], {}, None
     if "dxf" in formats or "svg" in formats:
         drw = cam_drawing(lift, base_radius, roller_radius, offset, gear_ratio, bore_diameter, keyway_width,
                           keyway_depth, tolerance=tolerance, title=title)
@@ -673,4 +674,4 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
             raise UserError("spring: no spring section given, cannot write spring.txt")
         (out / "spring.txt").write_text(spring_order_text(spring))
         files.append("spring.txt")
-    return {"files": files, "drawing": info}
+    return {"files": files, "drawing": info, "cam_drawing": drw}
