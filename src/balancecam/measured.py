@@ -315,7 +315,9 @@ def schmitt_crossings(time_s, volts, upper=None, lower=None, hysteresis=0.3, rem
     samples that straddle zero: t = t_j + Δt · (−v_j)/(v_{j+1} − v_j). Noise
     that wiggles around zero without reaching the opposite threshold (e.g. the
     long flat stretch of a VR signal at a missing tooth) makes no edge.
-    Timing error of one crossing: σ_t ≈ σ_v / |dv/dt| at the crossing.
+    Timing error of one crossing: σ_t = σ_v √((1−f)² + f²) / |dv/dt| with f
+    the fractional position between the samples; on average over f the
+    variance is 2/3 of σ_v²/(dv/dt)² (white noise σ_v, incl. quantisation LSB²/12).
     """
     t = np.asarray(time_s, dtype=float)
     v = np.asarray(volts, dtype=float)
@@ -610,7 +612,10 @@ def cycle_shift(angle_deg, omega_rad_s, edges: ToothEdges, method, cycle_deg=720
     if cycle_deg == 360.0:
         return float(offset_deg)
     if method == "trigger":
-        return float(offset_deg)
+        if edges.mark_times_s.size == 0:
+            raise UserError(f"{where}no reference mark in the record")
+        first_rev = int(np.round(_mark_angles(edges)[0] / 360.0))
+        return float(offset_deg) - 360.0 * (first_rev % 2)
     if method == "reference":
         if pulses_s is None or len(pulses_s) == 0:
             raise UserError(f"{where}no phase reference found: no pulse on the reference channel")
@@ -850,13 +855,100 @@ def torque_from_speed(omega_rad_s, inertia_kg_m2, step_deg, smooth_points=1):
     O(h²) and its sum over the cycle is exactly zero (steady state: the mean
     driving torque equals the load, which speed alone cannot reveal).
 
-    Noise: white speed noise σ_ω per grid point gives σ_T ≈ I ω̄ σ_ω/(√2 h);
-    a p-point moving average first lowers that by ≈ p^(-3/2)·√(…)—see
-    docs/measurement.md for the derivation used by the tests.
+    Noise: see :func:`torque_noise_std` (for the default interleaved edges
+    without smoothing σ_T = √3 I ω̄ σ_ω / Δθ, Δθ the tooth pitch in rad).
     """
     w = periodic_moving_average(omega_rad_s, smooth_points)
     h = np.radians(step_deg)
     return inertia_kg_m2 * (np.roll(w, -1) ** 2 - np.roll(w, 1) ** 2) / (4.0 * h)
+
+
+def speed_noise_std(omega_rad_s, pitch_deg, timing_std_s=0.0, tooth_error_std_deg=0.0, passes=1.0):
+    """Standard deviation of one speed sample from crossing jitter and tooth errors.
+
+    Parameters
+    ----------
+    omega_rad_s : array_like
+        Speed [rad/s].
+    pitch_deg : float
+        Tooth pitch 360/N [deg].
+    timing_std_s : float
+        Random timing error of one crossing, σ_t ≈ σ_v / |dv/dt| [s].
+    tooth_error_std_deg : float
+        Rms displacement of a crossing from its nominal angle that repeats every
+        revolution (tooth spacing error, and the crossing shift caused by
+        tooth-height scatter) [deg].
+    passes : float or array_like
+        Independent passes averaged (runs × cycles); divides the jitter
+        variance only — the tooth error is the same in every pass [-].
+
+    Returns
+    -------
+    ndarray
+        σ_ω [rad/s].
+
+    Notes
+    -----
+    ω = Δθ/Δt with Δt the difference of two crossing times and Δθ the
+    difference of two crossing angles: δω/ω = δΔθ/Δθ − δΔt/Δt, so
+    :math:`\\sigma_\\omega^2 = 2\\omega^2\\sigma_\\varepsilon^2/\\Delta\\theta^2 +
+    2\\omega^4\\sigma_t^2/(\\Delta\\theta^2 n)` (Δθ in rad). Adjacent samples of
+    one edge sequence share a crossing: correlation −½ at one pitch.
+    """
+    w = np.asarray(omega_rad_s, float)
+    dth = np.radians(pitch_deg)
+    var = 2 * w**2 * (np.radians(tooth_error_std_deg) / dth) ** 2 \
+        + 2 * w**4 * timing_std_s**2 / (dth**2 * np.asarray(passes, float))
+    return np.sqrt(var)
+
+
+def torque_noise_std(omega_rad_s, sigma_omega_rad_s, inertia_kg_m2, step_deg, smooth_points=1,
+                     correlation=((2, -0.5),)):
+    """Standard deviation of the torque of :func:`torque_from_speed` from random speed errors.
+
+    Parameters
+    ----------
+    omega_rad_s : ndarray, shape (M,)
+        Speed on the grid [rad/s].
+    sigma_omega_rad_s : float or ndarray
+        Standard deviation of the speed error at each grid point [rad/s].
+    inertia_kg_m2 : float
+        Inertia [kg m²].
+    step_deg : float
+        Grid step [deg].
+    smooth_points : int
+        Moving-average window [samples], as in :func:`torque_from_speed`.
+    correlation : sequence of (lag, rho)
+        Correlation of the speed errors at a grid lag; the default (−½ at lag 2)
+        describes interleaved rising/falling samples on a half-pitch grid:
+        neighbours come from different edge sequences (independent), next
+        neighbours from the same one and share a crossing.
+
+    Returns
+    -------
+    ndarray, shape (M,)
+        σ_T [N m].
+
+    Notes
+    -----
+    Linearised: δT = I ω ∘ (D S δω) with S the circulant moving average and D
+    the periodic central difference 1/(2h); Var δT = diag(A C Aᵀ) with
+    C = Σ R Σ, R circulant with the given correlations. Without smoothing and
+    with the default correlation this is σ_T = √3 I ω σ_ω / (2h).
+    """
+    w = np.asarray(omega_rad_s, float)
+    M = w.size
+    eye = np.eye(M)
+    S = np.column_stack([periodic_moving_average(eye[:, j], smooth_points) for j in range(M)])
+    h = np.radians(step_deg)
+    D = (np.roll(eye, 1, axis=1) - np.roll(eye, -1, axis=1)) / (2 * h)   # (Dx)_i = (x_{i+1}-x_{i-1})/2h
+    A = inertia_kg_m2 * w[:, None] * (D @ S)
+    R = eye.copy()
+    for lag, rho in correlation:
+        R += rho * (np.roll(eye, lag, axis=1) + np.roll(eye, -lag, axis=1))
+    sig = np.broadcast_to(np.asarray(sigma_omega_rad_s, float), (M,))
+    C = sig[:, None] * R * sig[None, :]
+    return np.sqrt(np.einsum("ij,jk,ik->i", A, C, A))
 
 
 # --------------------------------------------------------------------------- whole chain

@@ -229,9 +229,15 @@ class Wheel:
             raise UserError(f"wheel: tooth_error_deg and height need {n} entries (present teeth)")
 
     @classmethod
-    def random(cls, teeth=36, missing_teeth=1, mark_angle_deg=0.0, tooth_error_rms_deg=0.01,
-               height_rms=0.01, rng=None):
-        """A wheel with Gaussian spacing errors [deg rms] and tooth-height scatter [-, rms]."""
+    def random(cls, teeth=36, missing_teeth=1, mark_angle_deg=0.0, tooth_error_rms_deg=0.012,
+               height_rms=0.0, rng=None):
+        """A wheel with Gaussian spacing errors [deg rms] and tooth-height scatter [-, rms].
+
+        The default 0.012° makes the 10-run mean of a constant-speed record at
+        157 rad/s scatter by 0.22 rad/s std, the thesis' VR validation figure
+        (§3.4.1; see docs/measurement.md). Height scatter shifts a VR sensor's
+        midway (falling) crossings by w² ln(h_{j+1}/h_j) pitches.
+        """
         rng = np.random.default_rng(rng)
         n = teeth - missing_teeth
         err = rng.normal(0.0, tooth_error_rms_deg, n)
