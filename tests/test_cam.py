@@ -338,6 +338,12 @@ def test_thesis_construction_closure_and_reporting():
     np.testing.assert_allclose(np.hypot(*(res.surface_xy_m - res.pitch_xy_m).T), RROLL, rtol=1e-12)
     for key in ("max_abs_pressure_angle_deg", "min_convex_surface_curvature_radius_m", "undercut"):
         assert key in res.check
+    np.testing.assert_allclose(res.check["min_spring_force_N"], K * res.lift_m.min() + P, rtol=1e-12)
+    assert res.check["spring_force_positive"]
+    # the thesis' own preload of 242 N cannot give back 4 x more energy than P^2/(2k):
+    # the spring force goes through zero and that is reported
+    weak = cam.thesis_cam(deg, 4 * tq, K, 242.0, R0, RROLL)
+    assert not weak.check["spring_force_positive"]
     with pytest.raises(UserError):
         cam.thesis_cam(deg, tq, K, P, R0, RROLL, step_deg=7.0)
     with pytest.raises(UserError):

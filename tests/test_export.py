@@ -254,6 +254,9 @@ def test_cam_command(tmp_path, capsys):
     assert main(["cam", str(bad), "--base-radius-mm", "40", "--roller-radius-mm", "6"]) == 2
     err = capsys.readouterr().err.strip()
     assert "differs" in err and "\n" not in err
+    bad.write_text("cam_angle_deg,lift_mm\n0,1\n30,2\n60,1\n90,0\n")  # a quarter turn only
+    assert main(["cam", str(bad), "--base-radius-mm", "40", "--roller-radius-mm", "6"]) == 2
+    assert "covers only" in capsys.readouterr().err
     # undercut: sharp lobes and a big roller -> exit 1, no cutting files
     a = np.arange(0, 360, 2.0)
     sharp = tmp_path / "sharp.csv"

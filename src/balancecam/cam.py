@@ -154,8 +154,8 @@ def pressure_angle(s, s1, base_radius, offset=0.0):
 
     Notes
     -----
-    Norton, *Cam Design and Manufacturing Handbook*, Eq. 7.1 (translating
-    roller follower):
+    Norton, *Design of Machinery*, ch. 8 (pressure angle of an offset
+    translating roller follower):
 
     .. math:: \tan\psi = \frac{s' - e}{\sqrt{R_0^2 - e^2} + s}
 
@@ -822,7 +822,14 @@ class ThesisCam:
     detrend_m : float
         The closure error removed by that detrend [m].
     check : dict
-        :func:`profile_check` of ``lift_law``.
+        :func:`profile_check` of ``lift_law`` plus ``closure_error_m``,
+        ``eq106_max_abs_pressure_angle_deg`` (the construction's own angle),
+        ``min_spring_force_N``, ``max_spring_force_N`` and
+        ``spring_force_positive``: if the spring force reaches zero (the cam
+        dips more than ``P/k`` below ``r_initial``, i.e. the torque asks the
+        spring for more than ``P^2/(2k)`` below its start) Eq. 106 divides by
+        a non-positive force and the profile is meaningless; it is reported,
+        not fixed.
     """
 
     crank_angle_rad: np.ndarray
@@ -954,10 +961,17 @@ def thesis_cam(crank_angle_deg, torque_Nm, spring_rate, preload, initial_radius,
     closure = float(r[-1] - r[0])
     detrended = lift[:-1] - closure * np.arange(n) / n
     law = PeriodicLift(PeriodicSpline.uniform(n), detrended.copy())
+    check = profile_check(law, initial_radius, roller_radius, 0.0, gear_ratio)
+    check.update({
+        "closure_error_m": closure,
+        "eq106_max_abs_pressure_angle_deg": float(np.degrees(np.abs(psi).max())),
+        "min_spring_force_N": float(force.min()),
+        "max_spring_force_N": float(force.max()),
+        "spring_force_positive": bool(force.min() > 0.0),
+    })
     return ThesisCam(
         crank_angle_rad=theta, cam_angle_rad=phi, torque_crank_Nm=t, torque_cam_Nm=t_cam,
         mean_torque_removed_Nm=mean, radius_m=r, lift_m=lift, spring_force_N=force,
         pressure_angle_rad=psi, pitch_xy_m=pitch, surface_xy_m=surface,
         closure_error_m=closure, stored_energy_J=energy, cam_work_J=work,
-        lift_law=law, detrend_m=closure,
-        check=profile_check(law, initial_radius, roller_radius, 0.0, gear_ratio))
+        lift_law=law, detrend_m=closure, check=check)

@@ -118,6 +118,10 @@ def lift_from_table(cam_angle_deg, lift_m, endpoint_tol_m=1e-6):
                             f"({s[0]:.6g} m) by {jump:.3g} m; a cam must close (tolerance {endpoint_tol_m:g} m)")
         a, s = a[:-1], s[:-1]
     else:
+        gap = 360.0 - span
+        if gap > 1.5 * np.diff(a).max() + 1e-9:
+            raise UserError(f"lift table: covers only {a[0]:g}..{a[-1]:g} deg; it must cover one cam turn "
+                            f"(the {gap:g} deg gap to the next turn is wider than its steps)")
         jump = float(s[0] - s[-1])
     law = cam.PeriodicLift.from_samples(np.radians(a), s)
     return law, {"closed_table": bool(closed), "closure_jump_m": jump, "n_points": int(a.size)}

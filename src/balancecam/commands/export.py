@@ -46,6 +46,16 @@ def _number(section, key, path, default=None, positive=True):
     return v
 
 
+def _signed(section, key, path):
+    try:
+        v = float(section.get(key, 0.0) or 0.0)
+    except (TypeError, ValueError):
+        raise UserError(f"{path}.{key}: {section[key]!r} is not a number") from None
+    if not math.isfinite(v):
+        raise UserError(f"{path}.{key}: must be finite, got {v}")
+    return v
+
+
 def load_design(design_dir):
     """Read ``design.json`` and ``profile.csv`` of a design folder.
 
@@ -76,7 +86,7 @@ def load_design(design_dir):
         "gear_ratio": g,
         "base_radius": _number(c, "base_radius_m", "cam"),
         "roller_radius": _number(c, "roller_radius_m", "cam"),
-        "offset": float(c.get("offset_m", 0.0) or 0.0),
+        "offset": _signed(c, "offset_m", "cam"),
         "bore_diameter": _number(c, "bore_diameter_m", "cam", export.DEFAULT_BORE_DIAMETER_M),
         "keyway_width": _number(c, "keyway_width_m", "cam", positive=False) if "keyway_width_m" in c else None,
         "keyway_depth": _number(c, "keyway_depth_m", "cam", positive=False) if "keyway_depth_m" in c else None,
