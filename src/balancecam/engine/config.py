@@ -11,6 +11,7 @@ combustion, heat transfer and vaporisation, its heat) from the cycle.
 from __future__ import annotations
 
 import dataclasses
+from typing import Optional
 
 from ..errors import ProblemError
 from ..schema import param, section
@@ -73,7 +74,7 @@ class InertiaConfig:
     engine_kg_m2: float = param(1.254e-3, unit="kg m2", ge=0, doc="Engine rotating inertia without flywheel (Table 3)")
     flywheel_kg_m2: float = param(1.349e-2, unit="kg m2", ge=0, doc="Flywheel inertia (Table 3); scaled by engine.flywheel_scale")
     reciprocating_torque: bool = param(True, doc="Include the reciprocating inertia torque (Eq. 8–12)")
-    components: InertiaComponentsConfig | None = section(InertiaComponentsConfig, optional=True,
+    components: Optional[InertiaComponentsConfig] = section(InertiaComponentsConfig, optional=True,
                                                          doc="Crankshaft and flywheel dimensions (method = components)")
 
 
@@ -197,7 +198,7 @@ class EngineConfig:
     speed_rpm: float = param(1500.0, unit="rpm", gt=0, doc="Mean crank speed")
     crank_step_deg: float = param(0.5, unit="deg", gt=0, le=10, doc="Crank-angle step of the model grid; must divide the cycle")
     flywheel_scale: float = param(1.0, unit="-", ge=0, doc="Multiplier on the flywheel inertia (1 = as given; 0 = no flywheel, Fig. 57–58)")
-    gear_ratio: float | None = param(None, unit="-", gt=0, doc="Crank turns per cam turn (default 1, 2, 4 for two-, four-, eight-stroke)")
+    gear_ratio: Optional[float] = param(None, unit="-", gt=0, doc="Crank turns per cam turn (default 1, 2, 4 for two-, four-, eight-stroke)")
     torque_csv: str = param("", doc="source = csv: file with columns crank_angle_deg, torque_Nm over one cycle at speed_rpm (path relative to the problem file)")
     kinematics: str = param("exact", choices=("exact", "series"), doc="Slider-crank: exact, or the thesis' series form (Eq. 49–52)")
     atmospheric_pressure_Pa: float = param(101325.0, unit="Pa", gt=0, doc="Ambient pressure p_atm (gauge reference of Eq. 5)")

@@ -91,7 +91,7 @@ def wiebe_burned_fraction(theta_deg, start_deg, duration_deg, a=5.0, m=2.0):
         Wiebe efficiency and form factors [-] (thesis: 5 and 2).
     """
     u = np.maximum((np.asarray(theta_deg, dtype=float) - start_deg) / duration_deg, 0.0)
-    return 1.0 - np.exp(-a * u ** (m + 1.0))
+    return 1.0 - np.exp(-np.minimum(a * u ** (m + 1.0), 700.0))  # capped: no underflow, x_b = 1 to 1e-304
 
 
 def gas_viscosity(temperature_K):
