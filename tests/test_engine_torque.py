@@ -177,3 +177,27 @@ def test_series_kinematics_close_to_exact():
     series = run_engine(problem_from_dict({"engine": {"kinematics": "series"}}).engine)
     assert np.abs(exact.total_Nm - series.total_Nm).max() < 0.02 * np.abs(exact.total_Nm).max()
     assert not np.allclose(exact.total_Nm, series.total_Nm)
+
+
+def test_speed_dependent_terms_casadi_agree():
+    # the ω² coefficients (Eq. 12, 16) build CasADi expressions equal to the NumPy numbers
+    import casadi as ca
+    t = ca.SX.sym("t")
+    for fn in (lambda th: inertia.reciprocating_torque_coefficient(th, 0.02175, 0.073, 0.185, "exact"),
+               lambda th: inertia.reciprocating_torque_coefficient(th, 0.02175, 0.073, 0.185, "eq12"),
+               lambda th: losses.dipper_torque_coefficient(th, 0.02175, 0.043, 0.003, 895.0, 1.2)):
+        f = ca.Function("f", [t], [fn(t)])
+        for th in (0.4, 2.5, 5.0):
+            np.testing.assert_allclose(float(f(th)), fn(np.array(th)), rtol=1e-12, atol=1e-18)
+
+
+def test_hydrodynamic_friction_is_linear_in_speed(gx120):
+    # T1 is Eq. 18 + 20 + 21 per unit ω: −C_pc x'² − C_km (1 − β')² − C_cb, with β' = λcosθ/cosβ
+    problem, c = gx120
+    f, g = problem.engine.friction, problem.engine.geometry
+    r, l, th = g.stroke_m / 2, g.rod_length_m, c.theta_rad
+    lam = r / l
+    xp = -r * np.sin(th) * (1 + lam * np.cos(th) / np.sqrt(1 - (lam * np.sin(th)) ** 2))
+    bp = lam * np.cos(th) / np.sqrt(1 - (lam * np.sin(th)) ** 2)
+    expected = -f.piston_viscous_N_s_m * xp ** 2 - f.conrod_bearing_N_m_s * (1 - bp) ** 2 - f.main_bearing_N_m_s
+    np.testing.assert_allclose(c.torque_coefficients()[1], expected, rtol=1e-12, atol=1e-15)

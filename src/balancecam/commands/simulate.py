@@ -41,9 +41,11 @@ def run(args) -> int:
     if s["stalled"]:
         print(f"{problem.name}: stalls at {s['stall_angle_deg']:.1f}° crank (inertia {s['inertia_kg_m2']:.4g} kg m²)")
     else:
-        print(f"{problem.name}: peak pressure {s['peak_pressure_Pa'] / 1e5:.1f} bar at {s['peak_pressure_deg']:.0f}°, "
-              f"total torque peak {s['total_torque_peak_Nm']:.1f} N m, speed {s['omega_min_rad_s']:.1f}–"
-              f"{s['omega_max_rad_s']:.1f} rad/s (std {s['omega_std_rad_s']:.2f}, Cs {s['speed_fluctuation_coefficient']:.4f})")
+        pressure = "" if s["source"] != "model" else \
+            f"peak pressure {s['peak_pressure_Pa'] / 1e5:.1f} bar at {s['peak_pressure_deg']:.0f}°, "
+        print(f"{problem.name}: {pressure}total torque peak {s['total_torque_peak_Nm']:.1f} N m, speed "
+              f"{s['omega_min_rad_s']:.1f}–{s['omega_max_rad_s']:.1f} rad/s (std {s['omega_std_rad_s']:.2f}, "
+              f"Cs {s['speed_fluctuation_coefficient']:.4f})")
     if study:
         for r in study:
             t = r.summary
