@@ -1,0 +1,161 @@
+"""Lift parametrisation of the NLP: trigonometric interpolation + periodic box smoothing.
+
+The cam lift over one cam revolution is formed from ``M`` node values ``r_j``
+at equally spaced cam angles φ_j = 2πj/M by trigonometric interpolation, and
+then smoothed by a periodic moving-average (box) kernel of width ``w``:
+
+.. math::
+
+    s(φ) = \\sum_n H_n(w)\\,[a_n \\cos nφ + b_n \\sin nφ],
+    \\qquad H_n(w) = \\frac{\\sin(n w_φ / 2)}{n w_φ / 2},
+
+with (a_n, b_n) the discrete Fourier coefficients of the nodes and w_φ = w / g
+the window in cam radians (``w`` is given in crank degrees, like the thesis'
+12-point × 10° moving average = 120°). The box kernel's Fourier factor is exact,
+so the lift, its derivatives and every constraint are smooth in both the node
+values and the window, and periodic by construction (no closure error).
+
+Every map from nodes to (s, s', s'') at fixed angles is linear for a fixed
+window; :class:`LiftBasis` holds those matrices and evaluates them with NumPy
+arrays or CasADi symbols.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .._backend import is_symbolic, ops
+
+
+def box_kernel_factor(n, window_cam_rad):
+    """Fourier factor of a periodic box (moving-average) kernel, sinc(n w / 2).
+
+    Parameters
+    ----------
+    n : ndarray
+        Harmonic numbers (0, 1, 2, ...).
+    window_cam_rad : float or casadi expression
+        Full kernel width in cam radians.
+
+    Returns
+    -------
+    H : ndarray or casadi expression
+        sin(x)/x with x = n w/2; the series 1 − x²/6 + x⁴/120 is used below
+        |x| < 1e-3 (both agree to 1e-16 there), so the expression stays finite
+        at w = 0.
+    """
+    x = 0.5 * np.asarray(n, dtype=float) * window_cam_rad
+    if is_symbolic(window_cam_rad):
+        import casadi as ca
+        return ca.if_else(ca.fabs(x) < 1e-3, 1 - x * x / 6 + x**4 / 120, ca.sin(x) / x)
+    x = np.asarray(x, dtype=float)
+    out = np.ones_like(x)
+    big = np.abs(x) >= 1e-3
+    out[big] = np.sin(x[big]) / x[big]
+    small = ~big
+    out[small] = 1 - x[small] ** 2 / 6 + x[small] ** 4 / 120
+    return out
+
+
+def moving_average_points(window_crank_deg, step_crank_deg):
+    """Number of samples a moving average of the given width spans (thesis: 120° / 10° = 12)."""
+    return window_crank_deg / step_crank_deg
+
+
+@dataclasses.dataclass(frozen=True)
+class LiftBasis:
+    """Linear maps from ``nodes`` lift values to the lift and its derivatives.
+
+    Parameters
+    ----------
+    nodes : int
+        Number of equally spaced nodes over one cam revolution (even).
+    phi_rad : ndarray
+        Cam angles at which the lift is evaluated [rad].
+    """
+
+    nodes: int
+    phi_rad: np.ndarray
+
+    @property
+    def harmonics(self) -> np.ndarray:
+        return np.arange(self.nodes // 2 + 1)
+
+    @property
+    def analysis(self) -> np.ndarray:
+        """Matrix (2K+1, M): nodes → [a_0..a_K, b_1..b_K] of the trigonometric interpolant."""
+        M = self.nodes
+        K = M // 2
+        j = np.arange(M)
+        phij = 2 * np.pi * j / M
+        n = np.arange(K + 1)[:, None]
+        A = 2.0 / M * np.cos(n * phij)
+        A[0] /= 2.0
+        A[K] /= 2.0  # Nyquist term of an even-length interpolant
+        B = 2.0 / M * np.sin(np.arange(1, K)[:, None] * phij)
+        return np.vstack([A, B])
+
+    def synthesis(self, order: int) -> np.ndarray:
+        """Matrix (len(phi), 2K+1): coefficients → d^order s / dφ^order at ``phi_rad``."""
+        K = self.nodes // 2
+        n = np.arange(K + 1)
+        m = np.arange(1, K)
+        phi = np.asarray(self.phi_rad, dtype=float)[:, None]
+        # derivative of cos(nφ) and sin(nφ) of given order
+        c = n**order * np.cos(n * phi + order * np.pi / 2)
+        s = m**order * np.sin(m * phi + order * np.pi / 2)
+        return np.hstack([c, s])
+
+    def kernel(self, window_cam_rad):
+        """Fourier factors [H_0..H_K, H_1..H_{K-1}] of the box kernel (see :func:`box_kernel_factor`)."""
+        K = self.nodes // 2
+        n = np.concatenate([np.arange(K + 1), np.arange(1, K)])
+        return box_kernel_factor(n, window_cam_rad)
+
+    def evaluate(self, node_values, window_cam_rad=0.0):
+        """Lift and its first two derivatives w.r.t. cam angle at ``phi_rad``.
+
+        Parameters
+        ----------
+        node_values : ndarray (M,) or casadi column (M, 1)
+            Raw node lifts [m].
+        window_cam_rad : float or casadi expression
+            Box kernel width in cam radians (0 = no smoothing).
+
+        Returns
+        -------
+        s, s_phi, s_phi2 : ndarray or casadi expressions
+            [m], [m/rad], [m/rad²].
+        """
+        F = self.analysis
+        if is_symbolic(node_values, window_cam_rad):
+            import casadi as ca
+            coef = ca.mtimes(ca.DM(F), node_values)
+            H = self.kernel(window_cam_rad)
+            if not is_symbolic(H):
+                H = ca.DM(H)
+            hc = H * coef
+            return tuple(ca.mtimes(ca.DM(self.synthesis(k)), hc) for k in range(3))
+        coef = F @ np.asarray(node_values, dtype=float)
+        hc = self.kernel(window_cam_rad) * coef
+        return tuple(self.synthesis(k) @ hc for k in range(3))
+
+
+def fit_nodes(phi_rad, lift_m, nodes):
+    """Node values whose trigonometric interpolant best fits a sampled periodic lift (least squares).
+
+    Parameters
+    ----------
+    phi_rad : ndarray
+        Cam angles of the samples [rad].
+    lift_m : ndarray
+        Lift at those angles [m].
+    nodes : int
+        Number of nodes.
+    """
+    basis = LiftBasis(nodes, np.asarray(phi_rad, dtype=float))
+    A = basis.synthesis(0) @ basis.analysis
+    sol, *_ = np.linalg.lstsq(A, np.asarray(lift_m, dtype=float), rcond=None)
+    return sol

@@ -1,0 +1,455 @@
+"""The balancing-cam NLP (CasADi + IPOPT).
+
+Decision variables (each named as its config key / result field):
+
+* ``lift_nodes`` — M raw lift values over one cam revolution (:mod:`.lift`),
+* ``smoothing_window_deg`` — width of the periodic box kernel forming the lift,
+* ``wire_diameter_m``, ``mean_diameter_m``, ``active_coils``, ``free_length_m``,
+  ``preload_N`` — the spring; its rate follows from Eq. 47,
+* ``base_radius_m`` — the cam's pitch radius at zero lift,
+* ``omega_dev_rad_s`` — crank speed minus its mean at each grid angle, and
+  ``load_torque_Nm``, the load that closes the cycle (periodic dynamics as
+  constraints, direct transcription),
+* ``lift_min_m``, ``lift_max_m`` — epigraph variables for the lift range.
+
+Objective: the crank-angle variance of the coupled engine + mechanism speed
+(its square root, the residual speed standard deviation, is reported), plus
+optionally a weight on the friction loss per cycle.
+
+Constraints are grouped by name; every group is written ``g ≥ 0`` (or ``= 0``)
+in smooth form, so a slack-relaxed copy of the same NLP can tell which groups
+conflict when the problem is infeasible (:func:`solve`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import casadi as ca
+import numpy as np
+
+from .. import spring as sp
+from ..mechanism import follower_forces, guide_friction_factor
+from .lift import LiftBasis
+
+SPRING_VARIABLES = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m", "preload_N")
+SCALAR_VARIABLES = ("smoothing_window_deg",) + SPRING_VARIABLES + ("base_radius_m",)
+
+
+@dataclasses.dataclass(frozen=True)
+class EngineTorque:
+    """The engine as the NLP sees it: T(θ, ω) = T0 + T1 ω + T2 ω² on a uniform grid.
+
+    Attributes
+    ----------
+    theta_rad : ndarray (N,)
+        Uniform crank angle grid over one cycle, endpoint excluded [rad].
+    T0, T1, T2 : ndarray (N,)
+        Torque coefficients [N m], [N m s/rad], [N m s²/rad²].
+    inertia_kg_m2 : float
+        Engine rotating inertia including flywheel [kg m²] (mechanism inertia is added separately).
+    omega_mean_rad_s : float
+        Operating speed: mean over crank angle [rad/s].
+    gear_ratio : float
+        Crank turns per cam turn.
+    """
+
+    theta_rad: np.ndarray
+    T0: np.ndarray
+    T1: np.ndarray
+    T2: np.ndarray
+    inertia_kg_m2: float
+    omega_mean_rad_s: float
+    gear_ratio: float
+
+    def torque(self, omega):
+        return self.T0 + self.T1 * omega + self.T2 * omega * omega
+
+    def resampled(self, n: int) -> "EngineTorque":
+        """The same engine on a grid of ``n`` points (periodic linear interpolation)."""
+        period = (self.theta_rad[1] - self.theta_rad[0]) * self.theta_rad.size
+        th = np.linspace(0.0, period, n, endpoint=False)
+        xp = np.append(self.theta_rad, period)
+        f = lambda y: np.interp(th, xp, np.append(y, y[0]))
+        return dataclasses.replace(self, theta_rad=th, T0=f(self.T0), T1=f(self.T1), T2=f(self.T2))
+
+
+@dataclasses.dataclass(frozen=True)
+class Envelope:
+    """Fixed parameters of the mechanism and the constraint limits (SI)."""
+
+    roller_radius_m: float
+    offset_m: float
+    phase_rad: float
+    follower_mass_kg: float
+    guide_spacing_m: float
+    guide_overhang_m: float
+    mu_bushing: float
+    mu_guide: float
+    added_inertia_kg_m2: float       # gears + cam, referred to the crank
+    material: str
+    ends: str
+    end_support: str
+    peened: bool
+    rate_override_N_per_m: float     # 0 = from geometry (Eq. 47)
+    # limits
+    max_pressure_angle_rad: float
+    min_surface_curvature_radius_m: float
+    max_outer_radius_m: float
+    min_surface_radius_m: float
+    min_contact_force_N: float
+    min_friction_margin: float
+    static_safety_factor: float
+    stress_correction: str
+    fatigue_safety_factor: float
+    fatigue_criterion: str
+    buckling_safety_factor: float
+    clash_allowance: float
+    min_spring_index: float
+    max_spring_index: float
+    min_surge_ratio: float
+    max_friction_loss_J: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Variable:
+    name: str
+    lower: float
+    upper: float
+    value: float
+    ref: float
+    fixed: bool = False
+
+
+@dataclasses.dataclass
+class NLPSettings:
+    nodes: int = 72
+    lift_lower_m: float = -0.012
+    lift_upper_m: float = 0.025
+    max_iter: int = 3000
+    tol: float = 1e-8
+    friction_weight_rad_s_per_J: float = 0.0
+    print_level: int = 0
+    progress: bool = True
+
+
+def spring_quantities(x, env: Envelope, nominal_d: float):
+    """Rate, effective follower mass and strengths of the spring, for numbers or symbols.
+
+    Parameters
+    ----------
+    x : dict
+        ``wire_diameter_m``, ``mean_diameter_m``, ``active_coils``, ``free_length_m``, ``preload_N``.
+    env : Envelope
+    nominal_d : float
+        Wire diameter used to pick the strength band of multi-band materials [m].
+    """
+    mat = sp.get_material(env.material)
+    d, D, Na = x["wire_diameter_m"], x["mean_diameter_m"], x["active_coils"]
+    k = env.rate_override_N_per_m if env.rate_override_N_per_m > 0 else sp.rate(d, D, Na, mat.shear_modulus_Pa)
+    m_spring = sp.wire_mass(d, D, Na, mat.density_kg_m3)
+    strengths = sp.material_strengths(d, mat, nominal_diameter_m=nominal_d)
+    return {"rate": k, "spring_mass": m_spring, "mass": env.follower_mass_kg + m_spring / 3.0,
+            "material": mat, **strengths}
+
+
+def mechanism_on_grid(s, s_phi, s_phi2, omega, R0, k, P, mass, env: Envelope, g):
+    """Follower forces and crank torque on the grid (numbers or symbols)."""
+    s_t, s_tt = s_phi / g, s_phi2 / g**2
+    f = follower_forces(s, s_t, s_tt, omega, rate_N_per_m=k, preload_N=P, mass_kg=mass,
+                        base_radius_m=R0, gear_ratio=g, offset_m=env.offset_m,
+                        guide_spacing_m=env.guide_spacing_m, guide_overhang_m=env.guide_overhang_m,
+                        mu_bushing=env.mu_bushing, mu_guide=env.mu_guide)
+    torque = f["axial_N"] * s_t
+    conservative = (f["spring_N"] + f["inertia_N"]) * s_t
+    return torque, conservative, f
+
+
+class _Builder:
+    """Named decision variables and constraint groups → one CasADi nlpsol problem."""
+
+    def __init__(self):
+        self.vars, self.cons = [], []
+
+    def var(self, name, n, lb, ub, x0, ref):
+        sym = ca.SX.sym(name, n)
+        self.vars.append(dict(name=name, sym=sym, n=n, lb=np.broadcast_to(lb, n) / ref,
+                              ub=np.broadcast_to(ub, n) / ref, x0=np.broadcast_to(x0, n) / ref, ref=ref))
+        return sym * ref
+
+    def con(self, name, expr, lb=0.0, ub=np.inf, report=True):
+        expr = ca.vec(ca.vertcat(expr))
+        n = expr.shape[0]
+        self.cons.append(dict(name=name, expr=expr, n=n, lb=np.broadcast_to(lb, n).astype(float),
+                              ub=np.broadcast_to(ub, n).astype(float), report=report))
+
+    def vectors(self):
+        x = ca.vertcat(*[v["sym"] for v in self.vars])
+        g = ca.vertcat(*[c["expr"] for c in self.cons])
+        cat = lambda key, items: np.concatenate([np.asarray(i[key], float) for i in items])
+        return x, g, cat("lb", self.vars), cat("ub", self.vars), cat("x0", self.vars), cat("lb", self.cons), cat("ub", self.cons)
+
+    def split_x(self, xval):
+        out, i = {}, 0
+        for v in self.vars:
+            out[v["name"]] = np.asarray(xval[i:i + v["n"]]).ravel() * v["ref"]
+            i += v["n"]
+        return out
+
+    def split_g(self, gval):
+        out, i = {}, 0
+        for c in self.cons:
+            out[c["name"]] = np.asarray(gval[i:i + c["n"]]).ravel()
+            i += c["n"]
+        return out
+
+
+def build(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
+          init: dict | None = None, slack: bool = False):
+    """Build the NLP. Returns the builder, objective and helper functions.
+
+    ``slack=True`` builds the feasibility version: every inequality group gets
+    a non-negative slack (one per group, scaled to the group's units) and the
+    objective is the sum of slacks, so its solution says which groups conflict
+    and by how much.
+    """
+    B = _Builder()
+    th = engine.theta_rad
+    N = th.size
+    h = th[1] - th[0]
+    g = engine.gear_ratio
+    wbar = engine.omega_mean_rad_s
+    I = engine.inertia_kg_m2 + env.added_inertia_kg_m2
+    phi = th / g + env.phase_rad
+    basis = LiftBasis(settings.nodes, phi)
+    init = init or {}
+
+    def scalar(name):
+        v = variables[name]
+        x0 = init.get(name, v.value)
+        if v.fixed:
+            return B.var(name, 1, v.value, v.value, v.value, v.ref)
+        return B.var(name, 1, v.lower, v.upper, min(max(x0, v.lower), v.upper), v.ref)
+
+    # Lift: Fourier coefficients of the node interpolant are the variables (a
+    # bijective linear map of the M node values, reported as ``lift_nodes``),
+    # smoothed by the box kernel; the lift and its derivatives on the grid are
+    # variables of their own tied by linear-in-coefficients rows. Both choices
+    # keep the derivatives cheap and the Hessian sparse.
+    nodes0 = np.asarray(init.get("lift_nodes", np.zeros(settings.nodes)), dtype=float)
+    F = basis.analysis
+    c = B.var("lift_coefficients", settings.nodes, -np.inf, np.inf, F @ nodes0, 1e-3)
+    x = {name: scalar(name) for name in SCALAR_VARIABLES}
+    w_cam = x["smoothing_window_deg"] * (math.pi / 180.0) / g
+    hc = basis.kernel(w_cam) * c
+    w0 = math.radians(init.get("smoothing_window_deg", variables["smoothing_window_deg"].value)) / g
+    s_init = basis.evaluate(nodes0, w0)
+    s_num = s_init[0]
+    s = B.var("lift_m", N, -np.inf, np.inf, s_init[0], 1e-3)
+    s_phi = B.var("lift_slope_m_per_rad", N, -np.inf, np.inf, s_init[1], 1e-2)
+    s_phi2 = B.var("lift_curvature_m_per_rad2", N, -np.inf, np.inf, s_init[2], 1e-1)
+    E = [ca.DM(basis.synthesis(k)) for k in range(3)]
+    B.con("lift_map", ca.vertcat((s - ca.mtimes(E[0], hc)) * 1e3, (s_phi - ca.mtimes(E[1], hc)) * 1e2,
+                                 (s_phi2 - ca.mtimes(E[2], hc)) * 1e1), 0.0, 0.0, report=False)
+    s_lo = B.var("lift_min_m", 1, settings.lift_lower_m, settings.lift_upper_m, min(s_num.min(), 0.0), 1e-3)
+    s_hi = B.var("lift_max_m", 1, settings.lift_lower_m, settings.lift_upper_m, max(s_num.max(), 0.0), 1e-3)
+    dw0 = init.get("omega_dev_rad_s", np.zeros(N))
+    dw = B.var("omega_dev_rad_s", N, -0.5 * wbar, 0.5 * wbar, dw0, 1.0)
+    TL = B.var("load_torque_Nm", 1, -1e3, 1e3, init.get("load_torque_Nm", float(np.mean(engine.torque(wbar)))), 1.0)
+    omega = wbar + dw
+
+    sq = spring_quantities(x, env, nominal_d=variables["wire_diameter_m"].value)
+    k, P, R0 = sq["rate"], x["preload_N"], x["base_radius_m"]
+    Tm, Tc, f = mechanism_on_grid(s, s_phi, s_phi2, omega, R0, k, P, sq["mass"], env, g)
+    Te = engine.T0 + engine.T1 * omega + engine.T2 * omega * omega
+    net = Te - Tm
+
+    # periodic dynamics, trapezoidal (as dynamics.periodic_speed); rows in N m
+    nxt = ca.vertcat(omega[1:], omega[0])
+    net_nxt = ca.vertcat(net[1:], net[0])
+    B.con("dynamics", 0.5 * I * (nxt * nxt - omega * omega) / h - 0.5 * (net + net_nxt) + TL, 0.0, 0.0, report=False)
+    # mean speed = nominal, written as a running sum (a dense row would spoil the
+    # Jacobian colouring and slow the derivative generation tenfold)
+    csum = B.var("omega_dev_cumsum", N, -np.inf, np.inf, np.cumsum(dw0), 10.0)
+    B.con("mean_speed", ca.vertcat(csum[0] - dw[0], csum[1:] - csum[:-1] - dw[1:], csum[-1]), 0.0, 0.0, report=False)
+    B.con("lift_range", ca.vertcat(s - s_lo, s_hi - s) * 1e3, report=False)
+
+    slacks = []
+
+    def ineq(name, expr, scale=1.0):
+        if slack:
+            sl = B.var(f"slack_{name}", 1, 0.0, np.inf, 0.0, 1.0)
+            slacks.append((name, sl))
+            expr = expr + sl * scale
+        B.con(name, expr)
+
+    tmax = math.tan(env.max_pressure_angle_rad)
+    d0 = (R0 * R0 - env.offset_m**2) ** 0.5
+    lever = d0 + s
+    ineq("pressure_angle", ca.vertcat(tmax * lever - (s_phi - env.offset_m),
+                                      tmax * lever + (s_phi - env.offset_m)) * 1e3, 1.0)
+    rr, rp, rpp = R0 + s, s_phi, s_phi2
+    num = rr * rr + 2 * rp * rp - rr * rpp
+    den = (rr * rr + rp * rp) ** 1.5
+    ineq("curvature", (den - num * (env.roller_radius_m + env.min_surface_curvature_radius_m)) * 1e6, 1.0)
+    ineq("outer_radius", (env.max_outer_radius_m - (R0 + s_hi - env.roller_radius_m)) * 1e3, 1.0)
+    ineq("hub_clearance", ((R0 + s_lo - env.roller_radius_m) - env.min_surface_radius_m) * 1e3, 1.0)
+    kappa = guide_friction_factor(s, env.guide_spacing_m, env.guide_overhang_m, env.mu_bushing, env.mu_guide)
+    tpsi = f["tan_psi"]
+    denom = 1.0 - kappa * tpsi
+    ineq("friction_margin", denom - env.min_friction_margin, 0.1)
+    ineq("guide_overhang", (env.guide_overhang_m - s_hi) * 1e3, 1.0)
+    ineq("contact_force", (f["spring_N"] + f["inertia_N"] - env.min_contact_force_N * denom) / 100.0, 1.0)
+
+    d, D, Na, L0 = x["wire_diameter_m"], x["mean_diameter_m"], x["active_coils"], x["free_length_m"]
+    F_hi, F_lo = P + k * s_hi, P + k * s_lo
+    y_max = P / k + s_hi
+    corr = env.stress_correction
+    ineq("static_stress", sp.static_stress_margin(F_hi, d, D, sq["torsional_yield_Pa"], env.static_safety_factor, corr), 0.1)
+    mat = sq["material"]
+    ineq("solid_stress", sp.solid_stress_margin(d, D, Na, L0, mat.shear_modulus_Pa, sq["torsional_yield_Pa"],
+                                                env.ends, env.static_safety_factor, corr), 0.1)
+    ineq("fatigue", sp.fatigue_margin(F_lo, F_hi, d, D, sq["shear_ultimate_Pa"], env.fatigue_safety_factor,
+                                      env.fatigue_criterion, env.peened, corr), 0.1)
+    alpha = sp.end_condition_constant(env.end_support)
+    g_reach, g_buckle = sp.buckling_margins(y_max, L0, D, mat.youngs_modulus_Pa, mat.shear_modulus_Pa,
+                                            alpha, env.buckling_safety_factor)
+    ineq("buckling", ca.vertcat(g_reach, g_buckle), 0.1)
+    ineq("clash", sp.clash_margin(y_max, d, Na, L0, env.ends, env.clash_allowance), 0.1)
+    lo_c, hi_c = sp.index_margins(d, D, (env.min_spring_index, env.max_spring_index))
+    ineq("spring_index", ca.vertcat(lo_c, hi_c), 1.0)
+    if env.min_surge_ratio > 0:
+        f_cam = wbar / (2 * math.pi) / g
+        ineq("surge", sp.surge_margin(d, D, Na, mat.shear_modulus_Pa, mat.density_kg_m3, f_cam, env.min_surge_ratio), 0.1)
+    friction_loss = h * ca.sum1(Tm - Tc)
+    if math.isfinite(env.max_friction_loss_J):
+        ineq("friction_loss", env.max_friction_loss_J - friction_loss, 1.0)
+
+    var = ca.sum1(dw * dw) / N
+    if slack:
+        objective = sum(sl for _, sl in slacks)
+    elif settings.friction_weight_rad_s_per_J > 0:
+        objective = ca.sqrt(var + 1e-12) + settings.friction_weight_rad_s_per_J * friction_loss
+    else:
+        objective = var
+    outputs = ca.Function("outputs", [B.vectors()[0]],
+                          [s, s_phi, s_phi2, omega, Tm, Tc, Te, k, sq["spring_mass"], friction_loss, var],
+                          ["x"], ["s", "s_phi", "s_phi2", "omega", "Tm", "Tc", "Te", "k", "spring_mass", "friction_loss", "var"])
+    return B, objective, outputs, [n for n, _ in slacks]
+
+
+@dataclasses.dataclass
+class NLPResult:
+    status: str                 # "optimal", "infeasible", "failed"
+    solver_status: str
+    iterations: int
+    seconds: float
+    objective: float
+    x: dict                     # variable values by name (physical units)
+    g: dict                     # constraint group values
+    out: dict                   # derived arrays
+    conflicts: dict | None = None   # group → slack needed (infeasible problems)
+
+
+class _Progress(ca.Callback):
+    """IPOPT iteration callback printing one line every few iterations to stderr."""
+
+    def __init__(self, nx, ng, every=10, label="nlp"):
+        ca.Callback.__init__(self)
+        self.nx, self.ng, self.every, self.label, self.it = nx, ng, every, label, 0
+        self.construct("progress", {})
+
+    def get_n_in(self):
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self):
+        return 1
+
+    def get_name_in(self, i):
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i):
+        return "ret"
+
+    def get_sparsity_in(self, i):
+        n = ca.nlpsol_out(i)
+        if n in ("f",):
+            return ca.Sparsity.scalar()
+        if n in ("x", "lam_x"):
+            return ca.Sparsity.dense(self.nx)
+        if n in ("g", "lam_g"):
+            return ca.Sparsity.dense(self.ng)
+        return ca.Sparsity(0, 0)
+
+    def eval(self, arg):
+        import sys
+        if self.it % self.every == 0:
+            print(f"  [{self.label}] iteration {self.it:4d}  objective {float(arg[1]):.6g}", file=sys.stderr, flush=True)
+        self.it += 1
+        return [0]
+
+
+def solve_built(B, objective, settings: NLPSettings, label="nlp"):
+    x, g, lbx, ubx, x0, lbg, ubg = B.vectors()
+    opts = {"ipopt.max_iter": settings.max_iter, "ipopt.tol": settings.tol,
+            "ipopt.print_level": settings.print_level, "print_time": False, "ipopt.sb": "yes",
+            "ipopt.mu_strategy": "adaptive", "ipopt.nlp_scaling_method": "gradient-based"}
+    cb = None
+    if settings.progress:
+        cb = _Progress(x.shape[0], g.shape[0], label=label)
+        opts["iteration_callback"] = cb
+    solver = ca.nlpsol("balancecam", "ipopt", {"x": x, "f": objective, "g": g}, opts)
+    t0 = time.perf_counter()
+    sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    seconds = time.perf_counter() - t0
+    stats = solver.stats()
+    return sol, stats, seconds
+
+
+_OK_STATUSES = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
+_INFEASIBLE_STATUSES = {"Infeasible_Problem_Detected", "Restoration_Failed", "Local_Infeasibility"}
+
+
+def _result(B, outputs, sol, stats, seconds, status, conflicts=None):
+    xval = np.asarray(sol["x"]).ravel()
+    o = outputs(x=xval)
+    out = {k: np.asarray(v).ravel() if np.asarray(v).size > 1 else float(v) for k, v in o.items()}
+    return NLPResult(status=status, solver_status=str(stats.get("return_status")),
+                     iterations=int(stats.get("iter_count", 0)), seconds=seconds,
+                     objective=float(sol["f"]), x=B.split_x(xval), g=B.split_g(np.asarray(sol["g"]).ravel()),
+                     out=out, conflicts=conflicts)
+
+
+def solve(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
+          init: dict | None = None, label: str = "nlp") -> NLPResult:
+    """Solve the design NLP; on failure, diagnose with the slack-relaxed NLP.
+
+    Returns
+    -------
+    NLPResult
+        ``status`` is ``"optimal"`` when IPOPT converged (to tolerance or the
+        acceptable level) *and* every constraint group holds to 1e-6;
+        ``"infeasible"`` when the slack-relaxed problem needs positive slack
+        (``conflicts`` lists the groups and the slack each needs, in the
+        group's scaled units); ``"failed"`` otherwise, with IPOPT's status.
+    """
+    B, obj, outputs, _ = build(engine, env, variables, settings, init)
+    sol, stats, seconds = solve_built(B, obj, settings, label)
+    status_txt = str(stats.get("return_status"))
+    gval = np.asarray(sol["g"]).ravel()
+    _, _, _, _, _, lbg, ubg = B.vectors()
+    viol = float(np.max(np.concatenate([[0.0], lbg - gval, gval - ubg])))
+    if status_txt in _OK_STATUSES and viol <= 1e-6:
+        return _result(B, outputs, sol, stats, seconds, "optimal")
+    # diagnose: same constraints with one slack per inequality group
+    Bs, objs, outs, names = build(engine, env, variables, settings, init, slack=True)
+    sol_s, stats_s, sec_s = solve_built(Bs, objs, dataclasses.replace(settings, max_iter=max(settings.max_iter, 500)),
+                                        label + ":feasibility")
+    xs = Bs.split_x(np.asarray(sol_s["x"]).ravel())
+    conflicts = {n: float(xs[f"slack_{n}"][0]) for n in names if xs[f"slack_{n}"][0] > 1e-6}
+    feas_ok = str(stats_s.get("return_status")) in _OK_STATUSES
+    if feas_ok and conflicts:
+        return _result(B, outputs, sol, stats, seconds + sec_s, "infeasible", conflicts)
+    return _result(B, outputs, sol, stats, seconds + sec_s, "failed", conflicts or None)
