@@ -69,3 +69,15 @@ def test_casadi_and_numpy_agree(fn):
 def test_unknown_method_rejected():
     with pytest.raises(ValueError, match="exact"):
         kin.piston_position(0.0, R, L, "taylor")
+
+
+def test_eq52_equals_eq7_torque():
+    # x tan β = −dx/dθ exactly (sine rule / virtual work): Eq. 52's form and Eq. 7's form of the
+    # crank torque per unit pin force agree to round-off with the exact kinematics, and the two
+    # printed series forms (Eq. 52, Eq. 7) agree to O(r λ²) (the truncations differ)
+    th = np.linspace(0, 2 * np.pi, 1441)
+    np.testing.assert_allclose(kin.mechanism_torque_factor(th, R, L, "exact"),
+                               -kin.piston_velocity_factor(th, R, L, "exact"), atol=1e-15)
+    lam = R / L
+    d = kin.mechanism_torque_factor(th, R, L, "series") + kin.piston_velocity_factor(th, R, L, "series")
+    assert np.abs(d).max() < R * lam ** 2

@@ -146,6 +146,23 @@ def rod_angular_rate_factor(theta_rad, crank_radius_m, rod_length_m, method="exa
     return lam * c
 
 
+def mechanism_torque_factor(theta_rad, crank_radius_m, rod_length_m, method="exact"):
+    """Crank torque per unit piston-pin force, T/F = x tan β [m] (thesis Eq. 52).
+
+    The side force F tan β acts at distance x from the crank axis; by the sine
+    rule this equals :math:`r\\sin(\\theta+\\beta)/\\cos\\beta = -dx/d\\theta`
+    (virtual work), so Eq. 52 and Eq. 7 are the same torque in two forms.
+
+    Notes
+    -----
+    exact: :math:`x\\tan\\beta`; series (Eq. 52 as printed):
+    :math:`\\lambda\\sin\\theta(1 + \\tfrac{\\lambda^2}{2}\\sin^2\\theta)
+    [l - r^2/(4l) + r(\\cos\\theta + \\tfrac{r}{4l}\\cos2\\theta)]`.
+    """
+    return rod_angle_tangent(theta_rad, crank_radius_m, rod_length_m, method) \
+        * piston_position(theta_rad, crank_radius_m, rod_length_m, method)
+
+
 def piston_area(bore_m):
     """Piston crown area πB²/4 [m²] (Eq. 5)."""
     return math.pi * bore_m * bore_m / 4.0
