@@ -408,13 +408,17 @@ def _gap_pitches(t, teeth, missing):
                       f"expected ≈{missing + 1} for {missing} missing)"), np.nan
     ratio = float(np.median(r[gaps]))
     if abs(ratio - (missing + 1)) > 0.35 * (missing + 1):
+        hint = (f" (looks like {round(ratio) - 1} missing teeth)"
+                if abs(ratio - round(ratio)) < 0.15 and round(ratio) >= 2 else "")
         return None, (f"gap interval ratio {ratio:.2f}, expected ≈{missing + 1} "
-                      f"for {missing} missing teeth"), ratio
+                      f"for {missing} missing teeth{hint}"), ratio
     between = np.diff(gaps)
     expected = teeth - missing
     wrong = between[between != expected]
     if wrong.size:
-        return None, (f"found {', '.join(str(int(x)) for x in np.unique(wrong))} teeth between "
+        found = np.unique(wrong)
+        listed = ", ".join(str(int(x)) for x in found[:6]) + (", …" if found.size > 6 else "")
+        return None, (f"found {listed} teeth between "
                       f"missing-tooth gaps, expected {expected} for a {teeth}-{missing} wheel "
                       "(wrong --teeth/--missing-teeth, or lost/extra crossings)"), ratio
     steps = np.ones(dt.size, dtype=int)
@@ -903,7 +907,7 @@ def speed_noise_std(omega_rad_s, pitch_deg, timing_std_s=0.0, tooth_error_std_de
 
 
 def torque_noise_std(omega_rad_s, sigma_omega_rad_s, inertia_kg_m2, step_deg, smooth_points=1,
-                     correlation=((2, -0.5),)):
+                     correlation=((2, -0.5),), covariance=None):
     """Standard deviation of the torque of :func:`torque_from_speed` from random speed errors.
 
     Parameters
@@ -923,6 +927,10 @@ def torque_noise_std(omega_rad_s, sigma_omega_rad_s, inertia_kg_m2, step_deg, sm
         describes interleaved rising/falling samples on a half-pitch grid:
         neighbours come from different edge sequences (independent), next
         neighbours from the same one and share a crossing.
+    covariance : ndarray, shape (M, M), optional
+        Full covariance of the speed errors [rad²/s²]; replaces
+        ``sigma_omega_rad_s`` and ``correlation`` (e.g. for tooth spacing
+        errors, whose pattern correlates neighbouring samples).
 
     Returns
     -------
@@ -943,11 +951,14 @@ def torque_noise_std(omega_rad_s, sigma_omega_rad_s, inertia_kg_m2, step_deg, sm
     h = np.radians(step_deg)
     D = (np.roll(eye, 1, axis=1) - np.roll(eye, -1, axis=1)) / (2 * h)   # (Dx)_i = (x_{i+1}-x_{i-1})/2h
     A = inertia_kg_m2 * w[:, None] * (D @ S)
-    R = eye.copy()
-    for lag, rho in correlation:
-        R += rho * (np.roll(eye, lag, axis=1) + np.roll(eye, -lag, axis=1))
-    sig = np.broadcast_to(np.asarray(sigma_omega_rad_s, float), (M,))
-    C = sig[:, None] * R * sig[None, :]
+    if covariance is None:
+        R = eye.copy()
+        for lag, rho in correlation:
+            R += rho * (np.roll(eye, lag, axis=1) + np.roll(eye, -lag, axis=1))
+        sig = np.broadcast_to(np.asarray(sigma_omega_rad_s, float), (M,))
+        C = sig[:, None] * R * sig[None, :]
+    else:
+        C = np.asarray(covariance, float)
     return np.sqrt(np.einsum("ij,jk,ik->i", A, C, A))
 
 
