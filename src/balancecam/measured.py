@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 
 from .errors import UserError
 
@@ -386,8 +387,6 @@ def _local_ratio(dt, window=7):
     n = dt.size
     half = window // 2
     pad = np.concatenate((np.full(half, dt[:window].mean()), dt, np.full(half, dt[-window:].mean())))
-    from numpy.lib.stride_tricks import sliding_window_view
-
     med = np.median(sliding_window_view(pad, window), axis=1)[:n]
     return dt / med
 
@@ -558,8 +557,31 @@ def edge_speeds(edges: ToothEdges):
 # --------------------------------------------------------------------------- cycle phase
 
 def reference_pulses(time_s, volts, hysteresis=0.3):
-    """Rising-edge times of a once-per-cycle reference channel (cam sensor) [s]."""
-    t_r, _ = schmitt_crossings(time_s, volts, hysteresis=hysteresis)
+    """Rising-edge times of a once-per-cycle reference channel (cam sensor).
+
+    Parameters
+    ----------
+    time_s : ndarray
+        Sample times [s].
+    volts : ndarray
+        Reference channel [V].
+    hysteresis : float
+        Thresholds at mid ± ``hysteresis`` × half of (max − min) [-]. Min and
+        max rather than percentiles, because a short pulse can occupy less than
+        0.5 % of the record.
+
+    Returns
+    -------
+    ndarray
+        Pulse rising-edge times [s] (empty for a flat channel).
+    """
+    v = np.asarray(volts, float)
+    lo, hi = float(v.min()), float(v.max())
+    if not hi > lo:
+        return np.empty(0)
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    t_r, _ = schmitt_crossings(time_s, v - mid, upper=hysteresis * half, lower=-hysteresis * half,
+                               remove_dc=False)
     return t_r
 
 
@@ -996,7 +1018,32 @@ class MeasureResult:
 def process_record(record: ScopeRecord, teeth, *, missing_teeth=0, channel=None, reference_channel=None,
                    cycle="four-stroke", cycle_phase=None, offset_deg=0.0, edges="both",
                    hysteresis=0.3, remove_dc=True, grid_deg=None, signature_ratio=1.5):
-    """One record → :class:`RunProfile` on the cycle grid (see :func:`measure`)."""
+    """One record through the chain: checks, crossings, tooth angles, phase, cycle grid.
+
+    Parameters
+    ----------
+    record : ScopeRecord
+        The record.
+    teeth : int
+        Tooth positions on the wheel [-].
+    missing_teeth, channel, reference_channel, cycle, cycle_phase, offset_deg, edges, hysteresis, remove_dc, grid_deg, signature_ratio
+        As in :func:`measure`.
+
+    Returns
+    -------
+    profile : RunProfile
+        The record's speed on the grid, with ``info`` (format, crossings used,
+        gap ratio, phase method and shift, cycles covered).
+    grid_deg : ndarray
+        The cycle grid [deg].
+    step_deg : float
+        Its step [deg].
+
+    Raises
+    ------
+    UserError
+        Any failed check, naming the file and what was found.
+    """
     if cycle not in CYCLE_DEG:
         raise UserError(f"cycle={cycle!r}: allowed {sorted(CYCLE_DEG)}")
     cyc = CYCLE_DEG[cycle]
@@ -1015,7 +1062,7 @@ def process_record(record: ScopeRecord, teeth, *, missing_teeth=0, channel=None,
         rname, rv = record.channel(reference_channel)
         if rname == ch_name:
             raise UserError(f"{label}: the reference channel {rname} is the tooth channel")
-        pulses = reference_pulses(t, rv, hysteresis) if np.ptp(rv) > 0 else np.empty(0)
+        pulses = reference_pulses(t, rv, hysteresis)
         if pulses.size == 0:
             raise UserError(f"{label}: no phase reference found: channel {rname} has no pulses")
     elif method == "reference":

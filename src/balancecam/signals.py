@@ -36,7 +36,7 @@ spacing. Both the window and the rate are parameters.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -215,8 +215,8 @@ class Wheel:
     teeth: int = 36
     missing_teeth: int = 1
     mark_angle_deg: float = 0.0
-    tooth_error_deg: np.ndarray = field(default=None)
-    height: np.ndarray = field(default=None)
+    tooth_error_deg: np.ndarray | None = None
+    height: np.ndarray | None = None
 
     def __post_init__(self):
         if self.teeth < 3 or not 0 <= self.missing_teeth <= self.teeth // 4:
@@ -461,10 +461,10 @@ def write_scope_csv(path, time_s, channels: dict, fmt="keysight", digits=6):
         lines += [f"{r[0]:.7E}," + ",".join(vf % x for x in r[1:]) for r in rows]
     elif fmt == "tektronix":
         dt = t[1] - t[0]
-        lines += ["Model,MDO3024", "Firmware Version,1.26", "", f"Point Format,Y",
+        lines += ["Model,MDO3024", "Firmware Version,1.26", "", "Point Format,Y",
                   "Horizontal Units,s", f"Horizontal Scale,{(t[-1] - t[0] + dt) / 10:g}",
                   f"Sample Interval,{dt:.6e}", f"Record Length,{t.size}", "Gating,0.0% to 100.0%",
-                  "Probe Attenuation,1", "Vertical Units,V", "Label,", f"Trigger Point,0",
+                  "Probe Attenuation,1", "Vertical Units,V", "Label,", "Trigger Point,0",
                   "", "TIME," + ",".join(f"CH{k}" for k in nums)]
         lines += [f"{r[0]:.8e}," + ",".join(vf % x for x in r[1:]) for r in zip(t, *cols)]
     elif fmt == "rigol":
