@@ -16,12 +16,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import types
 import typing
 from typing import Any
 
 from .errors import ProblemError
 
 REQUIRED = dataclasses.MISSING
+
+
+def _is_union(tp) -> bool:
+    """``Optional[X]``, ``Union[X, None]`` or PEP 604 ``X | None``."""
+    return typing.get_origin(tp) in (typing.Union, types.UnionType)
 
 
 def param(default=REQUIRED, *, unit: str = "", doc: str, gt=None, ge=None, lt=None,
@@ -64,7 +70,7 @@ def _type_name(tp) -> str:
     if origin in (list, tuple):
         (arg, *_) = typing.get_args(tp) or (Any,)
         return f"list of {_type_name(arg)}"
-    if origin is typing.Union:
+    if _is_union(tp):
         args = [a for a in typing.get_args(tp) if a is not type(None)]
         return " or ".join(_type_name(a) for a in args)
     return {float: "number", int: "integer", str: "string", bool: "true/false"}.get(
@@ -111,7 +117,7 @@ def _check_bounds(value, meta, path):
 
 def _convert(value, tp, meta, path):
     origin = typing.get_origin(tp)
-    if origin is typing.Union:  # Optional[X]
+    if _is_union(tp):  # Optional[X]
         args = [a for a in typing.get_args(tp) if a is not type(None)]
         return _convert(value, args[0], meta, path)
     if origin in (list, tuple):
@@ -199,7 +205,7 @@ def _rows(cls, prefix):
         key = f"{prefix}.{f.name}" if prefix else f.name
         tp = hints[f.name]
         inner = tp
-        if typing.get_origin(tp) is typing.Union:
+        if _is_union(tp):
             inner = [a for a in typing.get_args(tp) if a is not type(None)][0]
         if meta.get("kind") == "section" or dataclasses.is_dataclass(inner):
             yield ("section", key, meta.get("doc", ""), meta.get("optional", False))
