@@ -120,3 +120,22 @@ def test_torque_file_is_accepted_by_the_engine_csv_source():
 
     ang, tq = read_torque_csv(HERE / "gx120_measured_torque.csv", 720.0)
     assert ang.size == 144 and abs(tq.mean()) < 1e-6 * np.abs(tq).max()   # net torque: zero mean
+
+
+def test_round_trip_through_the_engine_csv_source(tmp_path):
+    # measured torque → [engine] source = "csv" → periodic crank speed (the engine
+    # agent's path) must give back the model speed the records were made from:
+    # integrating the torque undoes the differentiation, and the smoothing only
+    # rounds the speed curve (0.08 % rms here)
+    text = (HERE.parent / "gx120_idle.toml").read_text()
+    if 'source = "model"' not in text:
+        pytest.skip("gx120_idle.toml no longer has the source line this test edits")
+    torque = tmp_path / "torque.csv"
+    torque.write_bytes((HERE / "gx120_measured_torque.csv").read_bytes())
+    problem = tmp_path / "measured.toml"
+    problem.write_text(text.replace('source = "model"', 'source = "csv"\ntorque_csv = "torque.csv"', 1))
+    assert cli.main(["simulate", str(problem), "--out", str(tmp_path / "sim")]) == 0
+    sim = read_csv(tmp_path / "sim" / "engine.csv")
+    truth = read_csv(HERE / "gx120_model_speed.csv")
+    w = sg.tabulated_speed(truth["crank_angle_deg"], truth["omega_rad_s"])(sim["crank_angle_deg"])
+    assert rms(sim["omega_rad_s"] - w) / w.mean() < 0.005
