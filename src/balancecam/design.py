@@ -233,6 +233,7 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True) -> Evalua
                    residual_torque_std_Nm=res_t["torque_std_Nm"], residual_torque_amplitude_Nm=res_t["torque_amplitude_Nm"],
                    friction_loss_J_per_cycle=friction_loss, mechanism_cycle_work_J=float(h * Tm.sum()),
                    mechanism_torque_peak_Nm=float(np.abs(Tm).max()), load_torque_Nm=bal.load_torque_Nm,
+                   engine_inertia_kg_m2=cycle.inertia_kg_m2, total_inertia_kg_m2=I_mech,
                    stalled=bool(bal.stalled))
     if bal.stalled:
         metrics["stall_angle_deg"] = math.degrees(bal.stall_angle_rad) if bal.stall_angle_rad is not None else None

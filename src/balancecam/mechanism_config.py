@@ -73,7 +73,7 @@ class SeedConfig:
     crank_step_deg: float = param(10.0, unit="deg", gt=0, doc="Construction step Δθ (Table 7)")
     moving_average_points: int = param(12, unit="-", ge=1, doc="Moving average applied to the torque (§4.3.1)")
     torque_convention: str = param("thesis", choices=("thesis", "energy"), doc="'thesis': crank torque used as cam torque as printed in Eq. 106; 'energy': T_cam = g T_crank")
-    torque_source: str = param("engine", choices=("engine",), doc="Torque the cam is built to cancel: the problem's engine torque (model or csv)")
+    preload_reference: str = param("base-circle", choices=("base-circle", "initial-radius"), doc="Where the spring force equals the preload: at the cam's smallest pitch radius (the usual cam convention; keeps the spring compressed) or at the initial radius (Eq. 105 read literally; the GX120 torque then drives the force below zero)")
     preload_study_N: list[float] = param((), unit="N", ge=0, doc="Extra preloads to run on the same cam (§4.5.2: 121, 242, 363)")
 
 

@@ -1,0 +1,172 @@
+"""Writing a design folder: design.json, profile.csv, velocity.csv, cut files, plots.
+
+The same format is written by ``design-seed``, ``solve`` and each ``pareto``
+point, and read back by ``export`` and ``evaluate``.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .errors import UserError
+from .export import export_cam
+from .output import write_csv, write_json
+
+VELOCITY_COLUMNS = ("crank_angle_deg", "engine_torque_Nm", "mechanism_torque_Nm", "omega_stock_rad_s",
+                    "omega_balanced_rad_s")
+
+
+def design_record(problem, mech, ev, *, status, kind, solver=None, lower_bound=None, verification=None,
+                  extra=None) -> dict:
+    """The ``design.json`` content (issue 5 item 7) for one evaluated mechanism.
+
+    Parameters
+    ----------
+    problem : balancecam.problem.Problem
+    mech : balancecam.design.Mechanism
+    ev : balancecam.design.Evaluation
+        The checking simulation (its metrics are the reported ones).
+    status : str
+        ``optimal`` | ``infeasible`` | ``failed`` | ``evaluated``.
+    kind : str
+        What produced the design (``thesis-construction``, ``nlp`` ...).
+    solver : dict, optional
+        ``name, status, iterations, seconds`` and anything else of the solver.
+    lower_bound : float, optional
+        Convex lower bound on the residual speed std [rad/s].
+    verification : dict, optional
+        The NLP's own figures next to the re-simulation's.
+    """
+    m = ev.metrics
+    metrics = {
+        "stock_velocity_std_rad_s": m["stock_velocity_std_rad_s"],
+        "residual_velocity_std_rad_s": m["residual_velocity_std_rad_s"],
+        "stock_velocity_amplitude_rad_s": m["stock_velocity_amplitude_rad_s"],
+        "residual_velocity_amplitude_rad_s": m["residual_velocity_amplitude_rad_s"],
+        "stock_torque_std_Nm": m["stock_torque_std_Nm"],
+        "residual_torque_std_Nm": m["residual_torque_std_Nm"],
+        "stock_torque_amplitude_Nm": m["stock_torque_amplitude_Nm"],
+        "residual_torque_amplitude_Nm": m["residual_torque_amplitude_Nm"],
+        "friction_loss_J_per_cycle": m["friction_loss_J_per_cycle"],
+        "lower_bound_velocity_std_rad_s": lower_bound,
+        "verification_velocity_std_rad_s": m["residual_velocity_std_rad_s"],
+        "bare_engine_velocity_std_rad_s": m["bare_velocity_std_rad_s"],
+        "residual_to_stock_ratio": m["residual_velocity_std_rad_s"] / m["stock_velocity_std_rad_s"],
+        "mechanism_cycle_work_J": m["mechanism_cycle_work_J"],
+        "stalled": m["stalled"],
+    }
+    eng = problem.engine
+    record = {
+        "problem": problem.name,
+        "problem_file": str(problem.path) if problem.path else None,
+        "status": status,
+        "kind": kind,
+        "balancecam_version": __version__,
+        "metrics": metrics,
+        "spring": ev.spring,
+        "cam": {**ev.cam, "bore_diameter_m": problem.mechanism.cam.bore_diameter_m,
+                "keyway_width_m": problem.mechanism.cam.keyway_width_m,
+                "keyway_depth_m": problem.mechanism.cam.keyway_depth_m},
+        "engine": {"speed_rpm": eng.speed_rpm, "inertia_kg_m2": ev.metrics.get("engine_inertia_kg_m2"),
+                   "torque_source": eng.source, "cycle": eng.cycle,
+                   "torque_csv": getattr(eng, "torque_csv", None) if eng.source == "csv" else None},
+        "constraints": ev.constraints,
+        "all_constraints_satisfied": all(c["satisfied"] for c in ev.constraints.values()),
+        "solver": solver,
+        "verification": verification,
+    }
+    if extra:
+        record.update(extra)
+    return record
+
+
+def velocity_table(ev) -> dict:
+    return {"crank_angle_deg": np.degrees(ev.theta_rad), "engine_torque_Nm": ev.engine_torque_Nm,
+            "mechanism_torque_Nm": ev.mechanism_torque_Nm, "omega_stock_rad_s": ev.omega_stock_rad_s,
+            "omega_balanced_rad_s": ev.omega_balanced_rad_s}
+
+
+def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = True, cut_files: bool = True) -> list[str]:
+    """Write one design folder's files into ``out`` (an existing folder).
+
+    Cut files (DXF, SVG) need a cam without undercut; when the geometry cannot
+    be cut, they are skipped and ``record["export"]`` says why.
+    """
+    out = Path(out)
+    files = []
+    formats = ("csv", "spring") + (("dxf", "svg") if cut_files else ())
+    spring = dict(record["spring"])
+    cfg = problem.mechanism.cam
+    try:
+        res = export_cam(out, mech.lift, mech.base_radius_m, mech.roller_radius_m, mech.offset_m, mech.gear_ratio,
+                         spring=spring, formats=formats, bore_diameter=cfg.bore_diameter_m,
+                         keyway_width=cfg.keyway_width_m or None, keyway_depth=cfg.keyway_depth_m or None,
+                         title=f"balancecam {problem.name}")
+        files += res["files"]
+        record["export"] = {"files": res["files"], **{k: v for k, v in res.get("info", {}).items()
+                                                       if isinstance(v, (int, float, str, bool))}}
+    except UserError as exc:
+        res = export_cam(out, mech.lift, mech.base_radius_m, mech.roller_radius_m, mech.offset_m, mech.gear_ratio,
+                         spring=spring, formats=("csv", "spring"))
+        files += res["files"]
+        record["export"] = {"files": res["files"], "skipped": "dxf, svg", "reason": str(exc)}
+    write_csv(out / "velocity.csv", velocity_table(ev))
+    files.append("velocity.csv")
+    if plots:
+        files += plot_design(out, problem, mech, ev)
+    record["files"] = sorted(set(files + ["design.json"]))
+    write_json(out / "design.json", record)
+    return record["files"]
+
+
+def plot_design(out: Path, problem, mech, ev) -> list[str]:
+    """PNG plots: cam drawing coloured by pressure angle, stock vs balanced speed, torques."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .export import write_cam_png
+
+    files = []
+    try:
+        write_cam_png(out / "cam.png", mech.lift, mech.base_radius_m, mech.roller_radius_m, mech.offset_m,
+                      mech.gear_ratio)
+        files.append("cam.png")
+    except (UserError, ValueError):
+        pass
+    deg = np.degrees(ev.theta_rad)
+    m = ev.metrics
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(deg, ev.omega_stock_rad_s, color="0.4", label=f"stock (std {m['stock_velocity_std_rad_s']:.2f} rad/s)")
+    ax.plot(deg, ev.omega_balanced_rad_s, color="C3",
+            label=f"with mechanism (std {m['residual_velocity_std_rad_s']:.2f} rad/s)")
+    ax.set_xlabel("crank angle [deg]")
+    ax.set_ylabel("crank speed [rad/s]")
+    ax.set_xlim(0, deg[-1] + deg[1])
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title(f"{problem.name}: crank speed over one cycle")
+    fig.tight_layout()
+    fig.savefig(out / "speed.png", dpi=120)
+    plt.close(fig)
+    files.append("speed.png")
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(deg, ev.engine_torque_Nm, color="0.4", label="engine")
+    ax.plot(deg, ev.mechanism_torque_Nm, color="C0", label="mechanism (loads the crank)")
+    ax.plot(deg, ev.engine_torque_Nm - ev.mechanism_torque_Nm, color="C3", label="engine − mechanism")
+    ax.set_xlabel("crank angle [deg]")
+    ax.set_ylabel("torque [N m]")
+    ax.set_xlim(0, deg[-1] + deg[1])
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title(f"{problem.name}: torques")
+    fig.tight_layout()
+    fig.savefig(out / "torque.png", dpi=120)
+    plt.close(fig)
+    files.append("torque.png")
+    return files
