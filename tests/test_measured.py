@@ -271,3 +271,16 @@ def test_repeatability_figures_per_run_and_of_the_mean(vr_runs):
     assert rep["run_to_run_std_rms_rad_s"] >= np.std(run_means, ddof=1) * 0.8
     np.testing.assert_allclose(res.omega_std_rad_s,
                                np.std([r.omega_rad_s for r in res.runs], axis=0, ddof=1), rtol=1e-12)
+
+
+@pytest.mark.parametrize("edges", ["rising", "falling"])
+def test_one_edge_direction_only(vr_runs, edges):
+    # one crossing per tooth: 10° steps; the VR falling crossings (midway between
+    # teeth) still get their angles from the rising sequence, which holds the gap
+    recs, _, _ = vr_runs
+    res = ms.measure(recs[:5], 36, I_GX120, missing_teeth=1, offset_deg=20.0, edges=edges)
+    assert res.theta_deg.size == 72
+    assert res.runs[0].info["primary_edges"] == "rising"
+    assert rms(res.omega_rad_s - truth(res.theta_deg)) / 150.0 < 0.005
+    both = ms.measure(recs[:5], 36, I_GX120, missing_teeth=1, offset_deg=20.0, grid_deg=10.0)
+    assert rms(res.omega_rad_s - both.omega_rad_s) > 1e-3       # a different set of samples

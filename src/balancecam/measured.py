@@ -370,6 +370,10 @@ class ToothEdges:
         Median interval ratio found at the gaps (≈ missing_teeth + 1), NaN without gap.
     dropped : int
         Secondary crossings dropped (in a gap interval or not one per tooth).
+    speed_from : list of bool
+        Which sequences give speed samples (the primary always gives the
+        angles; with ``edges`` naming the non-primary direction only the
+        secondary gives speeds).
     """
 
     time_s: list
@@ -380,6 +384,7 @@ class ToothEdges:
     missing_teeth: int
     gap_ratio: float = np.nan
     dropped: int = 0
+    speed_from: list = None
 
 
 def _local_ratio(dt, window=7):
@@ -406,7 +411,7 @@ def _gap_pitches(t, teeth, missing):
         return None, (f"no missing-tooth gap found (largest interval ratio {r.max():.2f}, "
                       f"expected ≈{missing + 1} for {missing} missing)"), np.nan
     ratio = float(np.median(r[gaps]))
-    if abs(ratio - (missing + 1)) > 0.35 * (missing + 1):
+    if abs(ratio - (missing + 1)) > 0.25:
         hint = (f" (looks like {round(ratio) - 1} missing teeth)"
                 if abs(ratio - round(ratio)) < 0.15 and round(ratio) >= 2 else "")
         return None, (f"gap interval ratio {ratio:.2f}, expected ≈{missing + 1} "
@@ -452,7 +457,8 @@ def tooth_edges(t_rise, t_fall, teeth, missing_teeth=0, edges="both", mark_after
     -----
     Each edge sequence is examined separately. The missing-tooth gap is an
     interval longer than 1 + K/2 times the running median of 7 intervals (K
-    missing teeth; expected K + 1), and the gaps must be N − K edges apart.
+    missing teeth; expected K + 1, and the median gap ratio must be within
+    ±0.25 of it), and the gaps must be N − K edges apart.
     The primary sequence is the first (rising, then falling) that shows this
     pattern cleanly; a VR signal's other sequence has its gap crossing in the
     middle of the flat gap, where noise sets its timing, so it is not used
@@ -461,6 +467,8 @@ def tooth_edges(t_rise, t_fall, teeth, missing_teeth=0, edges="both", mark_after
     duty cycle; half a pitch for a VR sine); its crossings inside a gap
     interval, or in an interval with not exactly one crossing, are dropped.
     Each sequence sees every tooth, so using both halves the angle step.
+    With ``edges`` = one direction only, that direction gives the speeds; if it
+    is not the primary, the other one still provides the angles.
     """
     if edges not in ("both", "rising", "falling"):
         raise UserError(f"edges={edges!r}: allowed both, rising, falling")
@@ -492,8 +500,10 @@ def tooth_edges(t_rise, t_fall, teeth, missing_teeth=0, edges="both", mark_after
     ang_p = (pos - pos[mark_idx]) * pitch
     is_mark = np.mod(np.round(ang_p / pitch).astype(int), teeth) == 0
     out_t, out_a = [tp], [ang_p]
+    use = [edges in ("both", primary)]
     dropped = 0
-    if edges == "both":
+    if not (edges == primary):
+        use.append(True)
         ts = seqs["falling" if primary == "rising" else "rising"]
         k = np.searchsorted(tp, ts) - 1                      # primary interval holding each crossing
         ok = (k >= 0) & (k < tp.size - 1)
@@ -512,7 +522,7 @@ def tooth_edges(t_rise, t_fall, teeth, missing_teeth=0, edges="both", mark_after
         delta = float(np.median(frac))
         out_t.append(ts[keep])
         out_a.append(ang_p[kk] + delta * pitch)
-    return ToothEdges(out_t, out_a, tp[is_mark], primary, teeth, missing_teeth, ratio, dropped)
+    return ToothEdges(out_t, out_a, tp[is_mark], primary, teeth, missing_teeth, ratio, dropped, use)
 
 
 def edge_speeds(edges: ToothEdges):
@@ -541,7 +551,10 @@ def edge_speeds(edges: ToothEdges):
     """
     pitch = 360.0 / edges.teeth
     angles, speeds = [], []
+    flags = edges.speed_from or [True] * len(edges.time_s)
     for i, (t, a) in enumerate(zip(edges.time_s, edges.angle_deg)):
+        if not flags[i]:
+            continue
         da = np.diff(a)
         dt = np.diff(t)
         n_p = np.round(da / pitch)
@@ -667,11 +680,14 @@ def cycle_shift(angle_deg, omega_rad_s, edges: ToothEdges, method, cycle_deg=720
             bins = np.floor(psi / 20.0).astype(int)
             nb = int(round(cycle_deg / 20.0))
             cnt = np.bincount(bins, minlength=nb)
-            if np.any(cnt == 0):
-                raise UserError(f"{where}record shorter than one cycle: cannot read the speed signature")
-            prof = np.bincount(bins, weights=omega_rad_s, minlength=nb) / cnt
-            slope = np.roll(prof, -1) - np.roll(prof, 1)
             ang = (np.arange(nb) + 0.5) * 20.0
+            filled = cnt > 0
+            if np.ptp(angle_deg) < cycle_deg or filled.sum() < 0.8 * nb:
+                raise UserError(f"{where}record shorter than one cycle: cannot read the speed signature")
+            prof = np.bincount(bins, weights=omega_rad_s, minlength=nb) / np.maximum(cnt, 1)
+            # bins in the hole the gap leaves (single-edge mode): periodic interpolation
+            prof = np.interp(ang, ang[filled], prof[filled], period=cycle_deg)
+            slope = np.roll(prof, -1) - np.roll(prof, 1)
             firing = np.abs(ang - 360.0) < 180.0
             rise.append((slope[firing].max(), slope[~firing].max()))
         a_fire, a_other = rise[0]
