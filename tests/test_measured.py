@@ -218,6 +218,10 @@ def test_torque_error_matches_the_noise_model():
         T_ref = ms.torque_from_speed(w_true, I_GX120, 5.0, p)       # truth through the same smoothing
         sig_T = ms.torque_noise_std(w_true, sig_w, I_GX120, 5.0, p)
         assert rms(T - T_ref) / rms(sig_T) == pytest.approx(1.0, abs=0.25)
+    # the summary's model-free standard error (scatter of the runs' torques / √10)
+    # estimates the same random part (no run-to-run variation in these records)
+    se = res.summary["torque"]["standard_error_rms_Nm"]
+    assert se == pytest.approx(rms(ms.torque_noise_std(w_true, sig_w, I_GX120, 5.0, 1)), rel=0.25)
     # and the unsmoothed torque is the true torque up to that noise plus the O(h²)
     # truncation of the central difference (< 0.3 N m rms on this profile)
     T_raw = ms.torque_from_speed(res.omega_rad_s, I_GX120, 5.0, 1)

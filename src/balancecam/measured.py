@@ -1197,6 +1197,11 @@ def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, refer
     mean, std = average_runs([r.omega_rad_s for r in runs])
     torque_raw = torque_from_speed(mean, inertia_kg_m2, step, 1)
     torque = torque_from_speed(mean, inertia_kg_m2, step, smooth_points)
+    # random part of the torque's uncertainty, model-free: scatter of the runs' own
+    # torques over √R (the fixed tooth-error part is common to all runs: not in it)
+    run_torques = np.array([torque_from_speed(r.omega_rad_s, inertia_kg_m2, step, smooth_points) for r in runs])
+    torque_se = (run_torques.std(axis=0, ddof=1) / np.sqrt(len(runs)) if len(runs) > 1
+                 else np.full_like(torque, np.nan))
     per_run = []
     for i, r in enumerate(runs):
         s = speed_statistics(r.omega_rad_s)
@@ -1224,7 +1229,10 @@ def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, refer
         },
         "torque": {"std_Nm": float(torque.std()), "amplitude_Nm": float(np.ptp(torque)),
                    "max_Nm": float(torque.max()), "max_at_deg": float(grid[np.argmax(torque)]),
-                   "min_Nm": float(torque.min()), "raw_std_Nm": float(torque_raw.std()),
+                   "min_Nm": float(torque.min()),
+                   "standard_error_rms_Nm": float(np.sqrt(np.mean(torque_se**2))),
+                   "standard_error_max_Nm": float(np.max(torque_se)),
+                   "raw_std_Nm": float(torque_raw.std()),
                    "raw_amplitude_Nm": float(np.ptp(torque_raw))},
     }
     return MeasureResult(grid, mean, std, torque, torque_raw, runs, summary)
