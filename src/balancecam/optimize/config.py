@@ -73,6 +73,7 @@ class ConstraintsConfig:
     max_pressure_angle_deg: float = param(30.0, unit="deg", gt=0, lt=80, doc="Largest pressure angle |ψ|")
     min_surface_curvature_radius_m: float = param(0.002, unit="m", ge=0, doc="Smallest convex cam-surface radius of curvature beyond the roller (no undercut, laser-cuttable)")
     max_outer_radius_m: float = param(0.075, unit="m", gt=0, doc="Largest cam-surface radius (envelope)")
+    min_web_m: float = param(0.004, unit="m", ge=0, doc="Smallest material between the keyway and the cam surface (hub clearance)")
     min_contact_force_N: float = param(20.0, unit="N", ge=0, doc="Smallest cam–follower axial contact force (no jump), at every speed")
     min_friction_margin: float = param(0.5, unit="-", gt=0, le=1, doc="Lower limit of 1 − κ tan ψ (1 = no friction; self-locking at 0)")
     static_safety_factor: float = param(1.2, unit="-", gt=0, doc="n_s: corrected shear stress at the largest deflection and at solid ≤ S_sy / n_s")
@@ -94,6 +95,7 @@ class SolverConfig:
     max_iter: int = param(3000, unit="-", ge=1, doc="IPOPT iteration limit")
     tol: float = param(1e-8, unit="-", gt=0, doc="IPOPT tolerance")
     friction_weight_rad_s_per_J: float = param(0.0, unit="rad/s/J", ge=0, doc="Objective = residual speed std + this × friction loss per cycle")
+    constraint_backoff: float = param(0.002, unit="-", ge=0, lt=0.1, doc="The NLP tightens every limit by this fraction so the design still meets it between grid points at the verification step")
     print_level: int = param(0, unit="-", ge=0, le=12, doc="IPOPT print level (progress is shown by balancecam's own iteration callback)")
 
 

@@ -159,3 +159,22 @@ def fit_nodes(phi_rad, lift_m, nodes):
     A = basis.synthesis(0) @ basis.analysis
     sol, *_ = np.linalg.lstsq(A, np.asarray(lift_m, dtype=float), rcond=None)
     return sol
+
+
+@dataclasses.dataclass(frozen=True)
+class NodeLift:
+    """A numeric lift law from node values and a smoothing window (the NLP's result).
+
+    Calling it returns the lift and its first three derivatives at cam angles
+    ``phi`` [rad], as :class:`balancecam.cam.PeriodicLift` does, so the export
+    and checking code take either.
+    """
+
+    node_values: np.ndarray
+    window_cam_rad: float = 0.0
+
+    def __call__(self, phi):
+        phi = np.asarray(phi, dtype=float)
+        basis = LiftBasis(len(self.node_values), phi.ravel())
+        hc = basis.kernel(self.window_cam_rad) * (basis.analysis @ np.asarray(self.node_values, dtype=float))
+        return tuple((basis.synthesis(k) @ hc).reshape(phi.shape) for k in range(4))

@@ -1,0 +1,87 @@
+"""``balancecam solve``: the optimal balancing cam and spring for a problem."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from ..output import result_dir, write_json
+
+
+def register(subparsers):
+    p = subparsers.add_parser(
+        "solve", help="optimise cam profile, spring, preload and smoothing window (CasADi NLP)",
+        description="Finds the cam lift profile, spring geometry, preload and smoothing window that minimise "
+                    "the residual crankshaft speed fluctuation of the coupled engine + mechanism dynamics "
+                    "under the cam, contact and spring constraints; reports a convex lower bound and "
+                    "re-simulates the design at a finer step. Writes design.json, profile.csv, velocity.csv, "
+                    "cam.dxf, cam.svg, spring.txt and plots.")
+    p.add_argument("problem", help="problem file (TOML) with [engine], [mechanism] and [design]")
+    p.add_argument("--out", help="output folder (default results/<problem name>/)")
+    p.add_argument("--quiet", action="store_true", help="no solver progress")
+    p.set_defaults(func=run)
+
+
+def solve_and_record(problem, *, progress=True, init=None, overrides=None):
+    """Run the pipeline and build the design record (shared with ``pareto``)."""
+    from ..optimize.solve import solve_problem
+    from ..record import design_record
+
+    out = solve_problem(problem, progress=progress, init=init, overrides=overrides)
+    res = out.nlp
+    solver = {"name": "ipopt (casadi)", "status": res.solver_status, "iterations": res.iterations,
+              "seconds": res.seconds, "objective": res.objective,
+              "nlp_grid_points": int(out.engine_nlp.theta_rad.size), "lift_nodes": out.settings.nodes}
+    bound = {"lower_bound_velocity_std_rad_s": out.bound.lower_bound_velocity_std_rad_s,
+             "status": out.bound.status, "spring_energy_capacity_J": out.bound.energy_capacity_J,
+             "spring_energy_rate_limit_J_per_rad": out.bound.energy_rate_limit_J_per_rad,
+             "omega_max_rad_s": out.bound.omega_max_rad_s, "seconds": out.bound.seconds}
+    if out.status != "optimal":
+        record = {"problem": problem.name, "status": out.status, "solver": solver, "bound": bound,
+                  "conflicts": res.conflicts,
+                  "message": ("the constraints cannot all hold: the slack-relaxed problem needs the slack listed "
+                              "under 'conflicts' (scaled constraint units) on each group"
+                              if out.status == "infeasible" else f"IPOPT did not converge: {res.solver_status}")}
+        return out, record
+    x = res.x
+    window = float(x["smoothing_window_deg"][0])
+    variables = {name: float(x[name][0]) for name in ("smoothing_window_deg", "wire_diameter_m", "mean_diameter_m",
+                                                      "active_coils", "free_length_m", "preload_N", "base_radius_m")}
+    variables["rate_N_per_m"] = float(res.out["k"])
+    variables["lift_nodes_m"] = [float(v) for v in out.mechanism.lift.node_values]
+    variables["moving_average_equivalent_points_at_10deg"] = window / 10.0
+    record = design_record(problem, out.mechanism, out.evaluation, status="optimal", kind="nlp", solver=solver,
+                           lower_bound=out.bound.lower_bound_velocity_std_rad_s, verification=out.verification,
+                           extra={"bound": bound, "variables": variables})
+    return out, record
+
+
+def run(args) -> int:
+    from ..problem import load_problem
+    from ..record import write_design
+
+    problem = load_problem(args.problem)
+    outcome, record = solve_and_record(problem, progress=not args.quiet)
+    out = Path(args.out) if args.out else Path("results") / problem.name
+    with result_dir(out) as tmp:
+        if outcome.status == "optimal":
+            write_design(tmp, problem, outcome.mechanism, outcome.evaluation, record)
+        else:
+            write_json(tmp / "design.json", record)
+    if outcome.status != "optimal":
+        print(f"{problem.name}: {outcome.status} ({record['solver']['status']})", file=sys.stderr)
+        for name, slack in (record.get("conflicts") or {}).items():
+            print(f"  conflicting constraint group: {name} (needs slack {slack:.4g})", file=sys.stderr)
+        print(f"wrote {out}/design.json")
+        return 1
+    m, ver = record["metrics"], record["verification"]
+    print(f"{problem.name}: speed std {m['stock_velocity_std_rad_s']:.3f} -> {m['residual_velocity_std_rad_s']:.3f} rad/s "
+          f"({m['residual_to_stock_ratio']:.3f} x stock), lower bound {m['lower_bound_velocity_std_rad_s']:.3g}, "
+          f"friction {m['friction_loss_J_per_cycle']:.3f} J/cycle; NLP vs re-simulation "
+          f"{100 * ver['relative_difference']:.2f} %")
+    bad = [k for k, c in record["constraints"].items() if not c["satisfied"]]
+    if bad:
+        print(f"  constraints violated at the verification step: {', '.join(bad)}")
+    print(f"wrote {out}/")
+    return 0

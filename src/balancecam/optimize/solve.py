@@ -1,0 +1,234 @@
+"""The whole ``solve`` pipeline: engine → convex bound → NLP → checking simulation.
+
+:func:`solve_problem` is the Python API behind ``balancecam solve``; it
+returns a :class:`SolveOutcome` holding the bound, the NLP result, the built
+:class:`~balancecam.design.Mechanism` and its independent
+:class:`~balancecam.design.Evaluation`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+
+import numpy as np
+
+from .. import spring as sp
+from ..design import Mechanism, evaluate, gear_inertia, mechanism_from_problem
+from ..dynamics import periodic_speed, speed_metrics
+from ..engine.model import run_engine
+from ..errors import UserError
+from .bound import BoundResult, convex_bound, spring_energy_capacity
+from .config import VARIABLES, DesignConfig
+from .lift import NodeLift, fit_nodes
+from .nlp import EngineTorque, Envelope, NLPResult, NLPSettings, Variable, solve as nlp_solve
+
+
+@dataclasses.dataclass
+class SolveOutcome:
+    status: str
+    nlp: NLPResult
+    bound: BoundResult
+    mechanism: Mechanism | None
+    evaluation: object | None
+    cycle: object
+    engine_nlp: EngineTorque
+    variables: dict
+    settings: NLPSettings
+
+    @property
+    def verification(self) -> dict | None:
+        if self.evaluation is None:
+            return None
+        nlp_std = math.sqrt(max(self.nlp.out["var"], 0.0))
+        ver = self.evaluation.metrics["residual_velocity_std_rad_s"]
+        return {"nlp_velocity_std_rad_s": nlp_std, "verification_velocity_std_rad_s": ver,
+                "nlp_grid_step_deg": 360.0 * self.cycle.gear_ratio / self.engine_nlp.theta_rad.size,
+                "verification_step_deg": math.degrees(self.cycle.step_rad),
+                "relative_difference": abs(ver - nlp_std) / max(ver, 1e-12),
+                "agree_within_2_percent": abs(ver - nlp_std) <= 0.02 * max(ver, 1e-12),
+                "nlp_friction_loss_J_per_cycle": self.nlp.out["friction_loss"],
+                "verification_friction_loss_J_per_cycle": self.evaluation.metrics["friction_loss_J_per_cycle"]}
+
+
+def nlp_engine(cycle, grid_step_deg: float) -> EngineTorque:
+    """The engine polynomial T0 + T1 ω + T2 ω² sampled on the NLP's coarser grid."""
+    stride = grid_step_deg / math.degrees(cycle.step_rad)
+    if abs(stride - round(stride)) > 1e-9 or round(stride) < 1:
+        raise UserError(f"design.solver.grid_step_deg: {grid_step_deg:g} must be a multiple of "
+                        f"design.solver.verify_step_deg ({math.degrees(cycle.step_rad):g})")
+    n = int(round(stride))
+    T0, T1, T2 = cycle.torque_coefficients()
+    return EngineTorque(cycle.theta_rad[::n], T0[::n], T1[::n], T2[::n], cycle.inertia_kg_m2,
+                        cycle.omega_nominal_rad_s, cycle.gear_ratio)
+
+
+def design_variables(problem) -> dict[str, Variable]:
+    """Decision variables from ``[design.variables]``, wire bounds clipped to the material's data."""
+    design: DesignConfig = problem.design
+    out = {}
+    for name in VARIABLES:
+        v = getattr(design.variables, name)
+        out[name] = Variable(name, v.lower, v.upper, v.value, v.ref, v.fixed)
+    d_lo, d_hi = sp.wire_diameter_bounds(problem.mechanism.spring.material)
+    w = out["wire_diameter_m"]
+    lo, hi = max(w.lower, d_lo), min(w.upper, d_hi)
+    if lo > hi:
+        raise UserError(f"design.variables.wire_diameter_m: bounds [{w.lower:g}, {w.upper:g}] m miss the "
+                        f"{problem.mechanism.spring.material} data range [{d_lo:g}, {d_hi:g}] m")
+    out["wire_diameter_m"] = dataclasses.replace(w, lower=lo, upper=hi, value=min(max(w.value, lo), hi))
+    return out
+
+
+def envelope(problem, gear_ratio: float) -> Envelope:
+    m, c = problem.mechanism, problem.design.constraints
+    hub = 0.5 * m.cam.bore_diameter_m + m.cam.keyway_depth_m + c.min_web_m
+    return Envelope(
+        roller_radius_m=m.cam.roller_radius_m, offset_m=m.cam.offset_m, phase_rad=math.radians(m.cam.phase_deg),
+        follower_mass_kg=m.follower.mass_kg, guide_spacing_m=m.follower.guide_spacing_m,
+        guide_overhang_m=m.follower.guide_overhang_m, mu_bushing=m.follower.friction_bushing,
+        mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
+        material=m.spring.material, ends=m.spring.ends, end_support=_support(m.spring.end_condition),
+        peened=m.spring.peened, rate_override_N_per_m=0.0,
+        max_pressure_angle_rad=math.radians(c.max_pressure_angle_deg),
+        min_surface_curvature_radius_m=c.min_surface_curvature_radius_m, max_outer_radius_m=c.max_outer_radius_m,
+        min_surface_radius_m=hub, min_contact_force_N=c.min_contact_force_N, min_friction_margin=c.min_friction_margin,
+        static_safety_factor=c.static_safety_factor, stress_correction=c.stress_correction,
+        fatigue_safety_factor=c.fatigue_safety_factor, fatigue_criterion=c.fatigue_criterion,
+        buckling_safety_factor=c.buckling_safety_factor, clash_allowance=c.clash_allowance,
+        min_spring_index=c.min_spring_index, max_spring_index=c.max_spring_index, min_surge_ratio=c.min_surge_ratio,
+        max_friction_loss_J=c.max_friction_loss_J)
+
+
+def backed_off(env: Envelope, fraction: float) -> Envelope:
+    """The envelope with every limit tightened by ``fraction`` (relative), for the NLP.
+
+    The NLP sees the constraints at its grid points only; the checking
+    simulation samples four times finer. A small back-off keeps the design
+    feasible there too.
+    """
+    f = fraction
+    return dataclasses.replace(
+        env, max_pressure_angle_rad=env.max_pressure_angle_rad * (1 - f),
+        min_surface_curvature_radius_m=env.min_surface_curvature_radius_m * (1 + f) + f * env.roller_radius_m,
+        max_outer_radius_m=env.max_outer_radius_m * (1 - f), min_surface_radius_m=env.min_surface_radius_m * (1 + f),
+        min_contact_force_N=env.min_contact_force_N * (1 + f), min_friction_margin=min(env.min_friction_margin * (1 + f), 1.0),
+        static_safety_factor=env.static_safety_factor * (1 + f), fatigue_safety_factor=env.fatigue_safety_factor * (1 + f),
+        buckling_safety_factor=env.buckling_safety_factor * (1 + f), clash_allowance=env.clash_allowance + f,
+        min_spring_index=env.min_spring_index * (1 + f), max_spring_index=env.max_spring_index * (1 - f),
+        min_surge_ratio=env.min_surge_ratio * (1 + f), max_friction_loss_J=env.max_friction_loss_J * (1 - f))
+
+
+def _support(end_condition: str) -> str:
+    return {"pivoted-pivoted": "pivoted"}.get(end_condition, end_condition)
+
+
+def bound_for(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings, omega_max: float) -> BoundResult:
+    """The convex relaxation over the variable box (see :mod:`.bound`)."""
+    v = variables
+    cap, f_max = spring_energy_capacity(env.material, (v["wire_diameter_m"].lower, v["wire_diameter_m"].upper),
+                                        (v["mean_diameter_m"].lower, v["mean_diameter_m"].upper),
+                                        v["active_coils"].upper, env.max_spring_index, env.static_safety_factor,
+                                        env.fatigue_safety_factor, env.fatigue_criterion, env.peened,
+                                        env.stress_correction)
+    tmax = math.tan(env.max_pressure_angle_rad)
+    r_max = v["base_radius_m"].upper + settings.lift_upper_m
+    g = engine.gear_ratio
+    rate = f_max * tmax * r_max / g
+    a_max = env.guide_overhang_m - settings.lift_lower_m
+    kappa_max = (env.mu_bushing * (a_max + env.guide_spacing_m) + env.mu_guide * a_max) / env.guide_spacing_m
+    d, D, Na = v["wire_diameter_m"].upper, v["mean_diameter_m"].upper, v["active_coils"].upper
+    m_max = env.follower_mass_kg + float(sp.wire_mass(d, D, Na, sp.get_material(env.material).density_kg_m3)) / 3.0
+    k_cap = 0.5 * m_max * (omega_max * tmax * r_max / g) ** 2
+    I = engine.inertia_kg_m2 + env.added_inertia_kg_m2
+    return convex_bound(engine.theta_rad, engine.torque(engine.omega_mean_rad_s), I, omega_max,
+                        energy_capacity_J=cap, energy_rate_J_per_rad=rate, kinetic_capacity_J=k_cap,
+                        dissipation_rate_J_per_rad=kappa_max * tmax * rate,
+                        friction_budget_J=env.max_friction_loss_J)
+
+
+def warm_start(bound: BoundResult, engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings,
+               scale: float = 0.8) -> dict:
+    """NLP start from the relaxation: a lift whose spring energy follows U*(θ) with the start spring."""
+    v = {k: var.value for k, var in variables.items()}
+    k = float(sp.rate(v["wire_diameter_m"], v["mean_diameter_m"], v["active_coils"],
+                      sp.get_material(env.material).shear_modulus_Pa))
+    P = v["preload_N"]
+    U = scale * (bound.spring_energy_J - bound.spring_energy_J.min())
+    s_min = max(settings.lift_lower_m, -0.5 * P / k)
+    c = P * s_min + 0.5 * k * s_min**2
+    s = (-P + np.sqrt(np.maximum(P * P + 2 * k * (U + c), 0.0))) / k
+    phi = engine.theta_rad / engine.gear_ratio + env.phase_rad
+    nodes = fit_nodes(np.mod(phi, 2 * math.pi), s, settings.nodes)
+    I = engine.inertia_kg_m2 + env.added_inertia_kg_m2
+    dw = bound.kinetic_energy_J / (I * engine.omega_mean_rad_s)
+    return {"lift_nodes": nodes, "omega_dev_rad_s": dw - dw.mean()}
+
+
+def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
+                  overrides: dict | None = None) -> SolveOutcome:
+    """Design the optimal mechanism for ``problem`` (needs ``[mechanism]`` and ``[design]``).
+
+    Parameters
+    ----------
+    problem : balancecam.problem.Problem
+    progress : bool
+        Print solver iterations to stderr.
+    init : dict, optional
+        Start values (a previous :class:`NLPResult` ``x``), e.g. along a sweep.
+    overrides : dict, optional
+        ``{"max_friction_loss_J": ε}`` and similar constraint overrides (Pareto sweeps).
+    """
+    if problem.mechanism is None or problem.design is None:
+        raise UserError("solve needs [mechanism] and [design] sections in the problem file")
+    log = (lambda msg: print(msg, file=sys.stderr, flush=True)) if progress else (lambda msg: None)
+    design = problem.design
+    # one engine run at the verification step; the NLP samples it on its coarser grid
+    cycle = run_engine(dataclasses.replace(problem.engine, crank_step_deg=design.solver.verify_step_deg),
+                       base_dir=problem.base_dir)
+    eng = nlp_engine(cycle, design.solver.grid_step_deg)
+    env = envelope(problem, cycle.gear_ratio)
+    if overrides:
+        env = dataclasses.replace(env, **overrides)
+    variables = design_variables(problem)
+    settings = NLPSettings(nodes=design.lift.nodes, lift_lower_m=design.lift.lower_m, lift_upper_m=design.lift.upper_m,
+                           max_iter=design.solver.max_iter, tol=design.solver.tol,
+                           friction_weight_rad_s_per_J=design.solver.friction_weight_rad_s_per_J,
+                           print_level=design.solver.print_level, progress=progress)
+    I = eng.inertia_kg_m2 + env.added_inertia_kg_m2
+    stock = periodic_speed(eng.theta_rad, lambda t, w: eng.torque(w), I, eng.omega_mean_rad_s)
+    omega_max = float(stock.omega_rad_s.max())
+    log(f"[{problem.name}] convex bound (cvxpy/Clarabel) ...")
+    bnd = bound_for(eng, env, variables, settings, omega_max)
+    log(f"[{problem.name}] lower bound on residual speed std: {bnd.lower_bound_velocity_std_rad_s:.4g} rad/s "
+        f"({bnd.status}, spring capacity {bnd.energy_capacity_J:.1f} J)")
+    start = init or warm_start(bnd, eng, env, variables, settings)
+    log(f"[{problem.name}] NLP: {eng.theta_rad.size} crank points, {settings.nodes} lift nodes (IPOPT) ...")
+    res = nlp_solve(eng, backed_off(env, design.solver.constraint_backoff), variables, settings, init=start,
+                    label=problem.name)
+    log(f"[{problem.name}] IPOPT: {res.solver_status} after {res.iterations} iterations, {res.seconds:.1f} s")
+    mech = ev = None
+    if res.status == "optimal":
+        mech = mechanism_from_result(problem, res, cycle.gear_ratio)
+        log(f"[{problem.name}] verifying at {math.degrees(cycle.step_rad):g}° ...")
+        ev = evaluate(cycle, mech, dataclasses.replace(problem.design.constraints, **(overrides or {})))
+    return SolveOutcome(res.status, res, bnd, mech, ev, cycle, eng, variables, settings)
+
+
+def mechanism_from_result(problem, res: NLPResult, gear_ratio: float) -> Mechanism:
+    x = res.x
+    window = float(x["smoothing_window_deg"][0])
+    nodes = np.linalg.solve(_analysis(problem.design.lift.nodes), x["lift_coefficients"])
+    lift = NodeLift(nodes, math.radians(window) / gear_ratio)
+    return mechanism_from_problem(
+        problem, lift, gear_ratio=gear_ratio, smoothing_window_deg=window,
+        base_radius_m=float(x["base_radius_m"][0]), preload_N=float(x["preload_N"][0]),
+        rate_N_per_m=float(res.out["k"]), wire_diameter_m=float(x["wire_diameter_m"][0]),
+        mean_diameter_m=float(x["mean_diameter_m"][0]), active_coils=float(x["active_coils"][0]),
+        free_length_m=float(x["free_length_m"][0]))
+
+
+def _analysis(nodes: int) -> np.ndarray:
+    from .lift import LiftBasis
+    return LiftBasis(nodes, np.zeros(1)).analysis
