@@ -256,6 +256,8 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True) -> Evalua
         "min_guide_overhang_m": _constraint(float(mech.guide_overhang_m - s.max()), 0.0, "min", "m"),
         **spring_cons,
     }
+    if math.isfinite(limits.max_spring_mass_kg):
+        cons["max_spring_mass_kg"] = _constraint(mech.spring_mass_kg, limits.max_spring_mass_kg, "max", "kg")
     if math.isfinite(limits.max_friction_loss_J):
         cons["max_friction_loss_J"] = _constraint(friction_loss, limits.max_friction_loss_J, "max", "J")
     cam_rec = {"gear_ratio": g, "base_radius_m": mech.base_radius_m, "roller_radius_m": mech.roller_radius_m,

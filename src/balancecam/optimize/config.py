@@ -85,6 +85,7 @@ class ConstraintsConfig:
     min_spring_index: float = param(4.0, unit="-", gt=1, doc="Smallest D/d")
     max_spring_index: float = param(12.0, unit="-", gt=1, doc="Largest D/d")
     min_surge_ratio: float = param(0.0, unit="-", ge=0, doc="Surge frequency ≥ this × the cam's 1st harmonic × harmonics_considered (0 = off)")
+    max_spring_mass_kg: float = param(math.inf, unit="kg", gt=0, doc="Spring (active coils) mass at most (inf = off)")
     max_friction_loss_J: float = param(math.inf, unit="J", gt=0, doc="Friction loss per cycle at most (ε-constraint of the Pareto sweep; inf = off)")
 
 

@@ -111,6 +111,7 @@ class Envelope:
     max_spring_index: float
     min_surge_ratio: float
     max_friction_loss_J: float
+    max_spring_mass_kg: float = math.inf
 
 
 @dataclasses.dataclass(frozen=True)
@@ -324,6 +325,8 @@ def build(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], s
         f_cam = wbar / (2 * math.pi) / g
         ineq("surge", sp.surge_margin(d, D, Na, mat.shear_modulus_Pa, mat.density_kg_m3, f_cam, env.min_surge_ratio), 0.1)
     friction_loss = h * ca.sum1(Tm - Tc)
+    if math.isfinite(env.max_spring_mass_kg):
+        ineq("spring_mass", (env.max_spring_mass_kg - sq["spring_mass"]) / env.max_spring_mass_kg, 0.1)
     if math.isfinite(env.max_friction_loss_J):
         ineq("friction_loss", env.max_friction_loss_J - friction_loss, 1.0)
 

@@ -98,7 +98,7 @@ def envelope(problem, gear_ratio: float) -> Envelope:
         fatigue_safety_factor=c.fatigue_safety_factor, fatigue_criterion=c.fatigue_criterion,
         buckling_safety_factor=c.buckling_safety_factor, clash_allowance=c.clash_allowance,
         min_spring_index=c.min_spring_index, max_spring_index=c.max_spring_index, min_surge_ratio=c.min_surge_ratio,
-        max_friction_loss_J=c.max_friction_loss_J)
+        max_friction_loss_J=c.max_friction_loss_J, max_spring_mass_kg=c.max_spring_mass_kg)
 
 
 def backed_off(env: Envelope, fraction: float) -> Envelope:
@@ -117,7 +117,8 @@ def backed_off(env: Envelope, fraction: float) -> Envelope:
         static_safety_factor=env.static_safety_factor * (1 + f), fatigue_safety_factor=env.fatigue_safety_factor * (1 + f),
         buckling_safety_factor=env.buckling_safety_factor * (1 + f), clash_allowance=env.clash_allowance + f,
         min_spring_index=env.min_spring_index * (1 + f), max_spring_index=env.max_spring_index * (1 - f),
-        min_surge_ratio=env.min_surge_ratio * (1 + f), max_friction_loss_J=env.max_friction_loss_J * (1 - f))
+        min_surge_ratio=env.min_surge_ratio * (1 + f), max_friction_loss_J=env.max_friction_loss_J * (1 - f),
+        max_spring_mass_kg=env.max_spring_mass_kg * (1 - f))
 
 
 def _support(end_condition: str) -> str:
