@@ -255,7 +255,8 @@ def torque_metrics(torque_Nm) -> dict:
 
 
 def time_domain_speed(theta_rad, torque: TorqueFn, inertia_kg_m2: float, load: Callable[[float], float],
-                      omega0_rad_s: float, cycles: int, *, rtol: float = 1e-9, atol: float = 1e-9):
+                      omega0_rad_s: float, cycles: int, *, theta0_rad: float = 0.0, rtol: float = 1e-9,
+                      atol: float = 1e-9):
     """Integrate the crank's equation of motion in time (scipy ``solve_ivp``).
 
     An independent check of :func:`periodic_speed`: :math:`I\\dot\\omega = T(\\theta,\\omega) - T_L(\\omega)`
@@ -275,9 +276,11 @@ def time_domain_speed(theta_rad, torque: TorqueFn, inertia_kg_m2: float, load: C
         ``load(omega) -> T_L`` [N m]; a speed-dependent load gives the unique
         operating point the time integration settles to.
     omega0_rad_s : float
-        Initial speed [rad/s].
+        Initial speed [rad/s] (0 = from rest).
     cycles : int
         Number of engine cycles to integrate.
+    theta0_rad : float
+        Crank angle at the start [rad].
 
     Returns
     -------
@@ -298,13 +301,14 @@ def time_domain_speed(theta_rad, torque: TorqueFn, inertia_kg_m2: float, load: C
         return [w, (np.interp(phase, grid, Tg) - load(w)) / inertia_kg_m2]
 
     def cycle_end(t, y):
-        return y[0] - cycles * period
+        return y[0] - theta0_rad - cycles * period
     cycle_end.terminal = True
 
-    t_end = 10.0 * cycles * period / max(omega0_rad_s, 1e-3)
-    targets = (cycles - 1) * period + theta
-    sol = solve_ivp(rhs, (0.0, t_end), [0.0, omega0_rad_s], method="DOP853", rtol=rtol, atol=atol,
-                    events=cycle_end, dense_output=True, max_step=period / 50 / max(omega0_rad_s, 1e-3))
-    # speed as a function of angle during the last cycle
+    start = np.ceil(theta0_rad / period + 1e-12) * period  # first cycle boundary after the start
+    targets = start + (cycles - 2) * period + theta
+    sol = solve_ivp(rhs, (0.0, 1e4), [theta0_rad, omega0_rad_s], method="DOP853", rtol=rtol, atol=atol,
+                    events=cycle_end, max_step=1e-3)
     th, w = sol.y
+    if th[-1] < targets[-1]:
+        raise RuntimeError("time-domain integration ended before the last cycle (stalled?)")
     return np.interp(targets, th, w)

@@ -1,0 +1,128 @@
+"""The design NLP, its convex bound and the solve pipeline."""
+
+import dataclasses
+import math
+import tomllib
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from balancecam.optimize.lift import LiftBasis, NodeLift, box_kernel_factor, fit_nodes
+from balancecam.problem import problem_from_dict
+
+PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
+
+
+def small_problem(**design):
+    """gx120_optimal on a coarser grid (4° NLP, 1° verification, 36 nodes): same physics, ~4× faster."""
+    data = tomllib.loads((PROBLEMS / "gx120_optimal.toml").read_text())
+    data["engine"]["crank_step_deg"] = 1.0
+    data["design"]["solver"].update(grid_step_deg=4.0, verify_step_deg=1.0)
+    data["design"]["lift"]["nodes"] = 36
+    for key, value in design.items():
+        section, name = key.split("__")
+        data["design"].setdefault(section, {})[name] = value
+    return problem_from_dict(data, name="small_optimal", path=PROBLEMS / "gx120_optimal.toml")
+
+
+@pytest.fixture(scope="module")
+def solved():
+    from balancecam.optimize.solve import solve_problem
+    return solve_problem(small_problem(), progress=False)
+
+
+def test_trigonometric_interpolation_reproduces_a_trig_polynomial():
+    # Exact for harmonics below Nyquist; derivatives analytic.
+    M = 36
+    f = lambda p: 0.01 * np.sin(p) + 0.004 * np.cos(5 * p + 0.3)
+    df = lambda p: 0.01 * np.cos(p) - 0.02 * np.sin(5 * p + 0.3)
+    d2f = lambda p: -0.01 * np.sin(p) - 0.1 * np.cos(5 * p + 0.3)
+    phi = np.linspace(0, 2 * np.pi, 333)
+    s, s1, s2 = LiftBasis(M, phi).evaluate(f(2 * np.pi * np.arange(M) / M))
+    np.testing.assert_allclose(s, f(phi), atol=1e-15)
+    np.testing.assert_allclose(s1, df(phi), atol=1e-14)
+    np.testing.assert_allclose(s2, d2f(phi), atol=1e-13)
+
+
+def test_box_kernel_is_a_moving_average():
+    # A box of width w applied to sin(nφ) multiplies it by sin(n w/2)/(n w/2):
+    # check against a direct numerical average over the window (midpoint rule).
+    M, n, w = 72, 3, math.radians(40)
+    nodes = np.sin(n * 2 * np.pi * np.arange(M) / M)
+    phi = np.array([0.2, 1.1, 4.0])
+    s = LiftBasis(M, phi).evaluate(nodes, w)[0]
+    u = np.linspace(-w / 2, w / 2, 20001)
+    direct = np.array([np.trapezoid(np.sin(n * (p + u)), u) / w for p in phi])
+    np.testing.assert_allclose(s, direct, atol=1e-9)
+    np.testing.assert_allclose(box_kernel_factor(np.array([0.0, 1e-9]), 1.0), [1.0, 1.0], rtol=1e-15)
+
+
+def test_lift_numpy_and_casadi_agree():
+    M = 24
+    basis = LiftBasis(M, np.linspace(0, 6, 17))
+    nodes = np.random.default_rng(1).normal(size=M) * 1e-3
+    x, w = ca.SX.sym("x", M), ca.SX.sym("w")
+    fun = ca.Function("f", [x, w], list(basis.evaluate(x, w)))
+    got = fun(nodes, 0.3)
+    for k, ref in enumerate(basis.evaluate(nodes, 0.3)):
+        np.testing.assert_allclose(np.asarray(got[k]).ravel(), ref, rtol=1e-12, atol=1e-15)
+
+
+def test_thesis_design_is_representable():
+    # The thesis' construction (12 points at 10°, its spring and preload), fitted by
+    # the NLP's 72-node parametrisation with no smoothing, is reproduced within
+    # 1 % of its lift range: the thesis design is a point of the search space.
+    from balancecam.problem import load_problem
+    from balancecam.seed import seed_design
+
+    sd = seed_design(load_problem(PROBLEMS / "gx120_seed_design.toml"))
+    phi = np.linspace(0, 2 * np.pi, 720, endpoint=False)
+    s = sd.mechanism.lift(phi)[0]
+    nodes = fit_nodes(phi, s, 72)
+    err = np.abs(NodeLift(nodes)(phi)[0] - s).max()
+    assert err < 0.01 * np.ptp(s)
+
+
+def test_solve_beats_stock_and_satisfies_every_constraint(solved):
+    assert solved.status == "optimal"
+    m = solved.evaluation.metrics
+    # issue 5 target: at most 0.10 × stock, every constraint (fatigue included) satisfied
+    assert m["residual_velocity_std_rad_s"] <= 0.10 * m["stock_velocity_std_rad_s"]
+    bad = {k: v for k, v in solved.evaluation.constraints.items() if not v["satisfied"]}
+    assert not bad
+
+
+def test_nlp_and_resimulation_agree_within_2_percent(solved):
+    # The NLP's trapezoidal transcription at 4° vs the independent periodic
+    # simulation at 1° with the exact lift law (issue 5 item 6: within 2 %).
+    assert solved.verification["relative_difference"] < 0.02
+
+
+def test_lower_bound_is_below_the_design(solved):
+    lb = solved.bound.lower_bound_velocity_std_rad_s
+    assert 0.0 <= lb <= solved.evaluation.metrics["residual_velocity_std_rad_s"]
+
+
+def test_same_input_same_design():
+    # Issue 5: the same input gives the same design to 1e-6 relative.
+    from balancecam.optimize.solve import solve_problem
+
+    p = small_problem(solver__max_iter=3000)
+    a = solve_problem(p, progress=False)
+    b = solve_problem(p, progress=False)
+    for key in ("wire_diameter_m", "mean_diameter_m", "active_coils", "preload_N", "lift_coefficients"):
+        np.testing.assert_allclose(a.nlp.x[key], b.nlp.x[key], rtol=1e-6, atol=1e-12)
+
+
+def test_infeasible_problem_reports_the_conflicting_constraints():
+    # A cam whose outer radius must stay below 12 mm while the bore, keyway and
+    # web need 14.8 mm: the envelope and the hub clearance cannot both hold.
+    from balancecam.optimize.solve import solve_problem
+
+    p = small_problem(constraints__max_outer_radius_m=0.012, solver__max_iter=300)
+    out = solve_problem(p, progress=False)
+    assert out.status == "infeasible"
+    assert set(out.nlp.conflicts) & {"outer_radius", "hub_clearance"}
+    assert out.mechanism is None  # never reported as a design
