@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 
 from .. import spring as sp
-from ..mechanism import follower_forces, guide_friction_factor
+from ..mechanism import follower_forces, guide_friction_factor, tan_pressure_angle
 from .lift import LiftBasis
 
 SPRING_VARIABLES = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m", "preload_N")
@@ -207,24 +207,52 @@ class _Builder:
         return out
 
 
-def build(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
-          init: dict | None = None, slack: bool = False):
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """One operating point the cam must serve: an engine, a weight, an assembly phase error.
+
+    Attributes
+    ----------
+    engine : EngineTorque
+    weight : float
+        Weight in the weighted objective [-].
+    phase_offset_rad : float
+        Cam phase error added to the mounting phase [rad of cam angle].
+    name : str
+    """
+
+    engine: EngineTorque
+    weight: float = 1.0
+    phase_offset_rad: float = 0.0
+    name: str = "nominal"
+
+
+def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
+          init: dict | None = None, slack: bool = False, objective: str = "weighted"):
     """Build the NLP. Returns the builder, objective and helper functions.
 
-    ``slack=True`` builds the feasibility version: every inequality group gets
-    a non-negative slack (one per group, scaled to the group's units) and the
-    objective is the sum of slacks, so its solution says which groups conflict
-    and by how much.
+    Parameters
+    ----------
+    scenarios : EngineTorque or list of Scenario
+        One engine (single operating point) or several operating points and
+        phase errors sharing one cam and spring. All use the same crank grid.
+    objective : {"weighted", "worst-case"}
+        Weighted mean of the scenarios' speed variances, or their maximum
+        (epigraph form).
+    slack : bool
+        ``True`` builds the feasibility version: every inequality group gets
+        a non-negative slack (one per group, scaled to the group's units) and
+        the objective is the sum of slacks, so its solution says which groups
+        conflict and by how much.
     """
+    if isinstance(scenarios, EngineTorque):
+        scenarios = [Scenario(scenarios)]
     B = _Builder()
-    th = engine.theta_rad
+    ref = scenarios[0].engine
+    th = ref.theta_rad
     N = th.size
     h = th[1] - th[0]
-    g = engine.gear_ratio
-    wbar = engine.omega_mean_rad_s
-    I = engine.inertia_kg_m2 + env.added_inertia_kg_m2
-    phi = th / g + env.phase_rad
-    basis = LiftBasis(settings.nodes, phi)
+    g = ref.gear_ratio
     init = init or {}
 
     def scalar(name):
@@ -240,42 +268,38 @@ def build(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], s
     # variables of their own tied by linear-in-coefficients rows. Both choices
     # keep the derivatives cheap and the Hessian sparse.
     nodes0 = np.asarray(init.get("lift_nodes", np.zeros(settings.nodes)), dtype=float)
-    F = basis.analysis
+    F = LiftBasis(settings.nodes, th).analysis
     c = B.var("lift_coefficients", settings.nodes, -np.inf, np.inf, F @ nodes0, 1e-3)
     x = {name: scalar(name) for name in SCALAR_VARIABLES}
     w_cam = x["smoothing_window_deg"] * (math.pi / 180.0) / g
-    hc = basis.kernel(w_cam) * c
     w0 = math.radians(init.get("smoothing_window_deg", variables["smoothing_window_deg"].value)) / g
-    s_init = basis.evaluate(nodes0, w0)
-    s_num = s_init[0]
-    s = B.var("lift_m", N, -np.inf, np.inf, s_init[0], 1e-3)
-    s_phi = B.var("lift_slope_m_per_rad", N, -np.inf, np.inf, s_init[1], 1e-2)
-    s_phi2 = B.var("lift_curvature_m_per_rad2", N, -np.inf, np.inf, s_init[2], 1e-1)
-    E = [ca.DM(basis.synthesis(k)) for k in range(3)]
-    B.con("lift_map", ca.vertcat((s - ca.mtimes(E[0], hc)) * 1e3, (s_phi - ca.mtimes(E[1], hc)) * 1e2,
-                                 (s_phi2 - ca.mtimes(E[2], hc)) * 1e1), 0.0, 0.0, report=False)
+    lifts = {}
+
+    def lift_on_grid(phase_offset):
+        """Lift variables at the grid's cam angles shifted by a phase error (one set per phase)."""
+        key = round(float(phase_offset), 12)
+        if key in lifts:
+            return lifts[key]
+        basis = LiftBasis(settings.nodes, th / g + env.phase_rad + phase_offset)
+        hc = basis.kernel(w_cam) * c
+        s_init = basis.evaluate(nodes0, w0)
+        tag = "" if not lifts else f"_{len(lifts)}"
+        s = B.var(f"lift_m{tag}", N, -np.inf, np.inf, s_init[0], 1e-3)
+        s1 = B.var(f"lift_slope_m_per_rad{tag}", N, -np.inf, np.inf, s_init[1], 1e-2)
+        s2 = B.var(f"lift_curvature_m_per_rad2{tag}", N, -np.inf, np.inf, s_init[2], 1e-1)
+        E = [ca.DM(basis.synthesis(k)) for k in range(3)]
+        B.con(f"lift_map{tag}", ca.vertcat((s - ca.mtimes(E[0], hc)) * 1e3, (s1 - ca.mtimes(E[1], hc)) * 1e2,
+                                          (s2 - ca.mtimes(E[2], hc)) * 1e1), 0.0, 0.0, report=False)
+        lifts[key] = (s, s1, s2, s_init[0])
+        return lifts[key]
+
+    s, s_phi, s_phi2, s_num = lift_on_grid(0.0)
     s_lo = B.var("lift_min_m", 1, settings.lift_lower_m, settings.lift_upper_m, min(s_num.min(), 0.0), 1e-3)
     s_hi = B.var("lift_max_m", 1, settings.lift_lower_m, settings.lift_upper_m, max(s_num.max(), 0.0), 1e-3)
-    dw0 = init.get("omega_dev_rad_s", np.zeros(N))
-    dw = B.var("omega_dev_rad_s", N, -0.5 * wbar, 0.5 * wbar, dw0, 1.0)
-    TL = B.var("load_torque_Nm", 1, -1e3, 1e3, init.get("load_torque_Nm", float(np.mean(engine.torque(wbar)))), 1.0)
-    omega = wbar + dw
+    B.con("lift_range", ca.vertcat(s - s_lo, s_hi - s) * 1e3, report=False)
 
     sq = spring_quantities(x, env, nominal_d=variables["wire_diameter_m"].value)
     k, P, R0 = sq["rate"], x["preload_N"], x["base_radius_m"]
-    Tm, Tc, f = mechanism_on_grid(s, s_phi, s_phi2, omega, R0, k, P, sq["mass"], env, g)
-    Te = engine.T0 + engine.T1 * omega + engine.T2 * omega * omega
-    net = Te - Tm
-
-    # periodic dynamics, trapezoidal (as dynamics.periodic_speed); rows in N m
-    nxt = ca.vertcat(omega[1:], omega[0])
-    net_nxt = ca.vertcat(net[1:], net[0])
-    B.con("dynamics", 0.5 * I * (nxt * nxt - omega * omega) / h - 0.5 * (net + net_nxt) + TL, 0.0, 0.0, report=False)
-    # mean speed = nominal, written as a running sum (a dense row would spoil the
-    # Jacobian colouring and slow the derivative generation tenfold)
-    csum = B.var("omega_dev_cumsum", N, -np.inf, np.inf, np.cumsum(dw0), 10.0)
-    B.con("mean_speed", ca.vertcat(csum[0] - dw[0], csum[1:] - csum[:-1] - dw[1:], csum[-1]), 0.0, 0.0, report=False)
-    B.con("lift_range", ca.vertcat(s - s_lo, s_hi - s) * 1e3, report=False)
 
     slacks = []
 
@@ -286,6 +310,42 @@ def build(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], s
             expr = expr + sl * scale
         B.con(name, expr)
 
+    # --- dynamics of each operating point (the cam and spring are shared)
+    variances, frictions, omegas, torques = [], [], [], []
+    dw_init = init.get("omega_dev_rad_s")
+    for j, sc in enumerate(scenarios):
+        eng = sc.engine
+        tag = "" if j == 0 else f"_{j}"
+        wbar = eng.omega_mean_rad_s
+        I = eng.inertia_kg_m2 + env.added_inertia_kg_m2
+        sj, sj1, sj2, _ = lift_on_grid(sc.phase_offset_rad)
+        dw0 = (dw_init[j] if isinstance(dw_init, (list, tuple)) else dw_init) if dw_init is not None else None
+        dw0 = np.zeros(N) if dw0 is None or len(dw0) != N else np.asarray(dw0, dtype=float)
+        dw = B.var(f"omega_dev_rad_s{tag}", N, -0.5 * wbar, 0.5 * wbar, dw0, 1.0)
+        TL = B.var(f"load_torque_Nm{tag}", 1, -1e3, 1e3, float(np.mean(eng.torque(wbar))), 1.0)
+        omega = wbar + dw
+        Tm, Tc, f = mechanism_on_grid(sj, sj1, sj2, omega, R0, k, P, sq["mass"], env, g)
+        net = eng.T0 + eng.T1 * omega + eng.T2 * omega * omega - Tm
+        # periodic dynamics, trapezoidal (as dynamics.periodic_speed); rows in N m
+        nxt = ca.vertcat(omega[1:], omega[0])
+        net_nxt = ca.vertcat(net[1:], net[0])
+        B.con(f"dynamics{tag}", 0.5 * I * (nxt * nxt - omega * omega) / h - 0.5 * (net + net_nxt) + TL, 0.0, 0.0,
+              report=False)
+        # mean speed = nominal, written as a running sum (a dense row would spoil the
+        # Jacobian colouring and slow the derivative generation tenfold)
+        csum = B.var(f"omega_dev_cumsum{tag}", N, -np.inf, np.inf, np.cumsum(dw0), 10.0)
+        B.con(f"mean_speed{tag}", ca.vertcat(csum[0] - dw[0], csum[1:] - csum[:-1] - dw[1:], csum[-1]), 0.0, 0.0,
+              report=False)
+        # no jump at this operating point's speed (follower inertia ∝ ω²)
+        kappa_j = guide_friction_factor(sj, env.guide_spacing_m, env.guide_overhang_m, env.mu_bushing, env.mu_guide)
+        ineq(f"contact_force{tag}", (f["spring_N"] + f["inertia_N"]
+                                     - env.min_contact_force_N * (1.0 - kappa_j * f["tan_psi"])) / 100.0, 1.0)
+        variances.append(ca.sum1(dw * dw) / N)
+        frictions.append(h * ca.sum1(Tm - Tc))
+        omegas.append(omega)
+        torques.append((Tm, Tc, eng.T0 + eng.T1 * omega + eng.T2 * omega * omega))
+
+    # --- cam geometry (phase-independent: the cam itself)
     tmax = math.tan(env.max_pressure_angle_rad)
     d0 = (R0 * R0 - env.offset_m**2) ** 0.5
     lever = d0 + s
@@ -298,12 +358,11 @@ def build(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], s
     ineq("outer_radius", (env.max_outer_radius_m - (R0 + s_hi - env.roller_radius_m)) * 1e3, 1.0)
     ineq("hub_clearance", ((R0 + s_lo - env.roller_radius_m) - env.min_surface_radius_m) * 1e3, 1.0)
     kappa = guide_friction_factor(s, env.guide_spacing_m, env.guide_overhang_m, env.mu_bushing, env.mu_guide)
-    tpsi = f["tan_psi"]
-    denom = 1.0 - kappa * tpsi
-    ineq("friction_margin", denom - env.min_friction_margin, 0.1)
+    tpsi = tan_pressure_angle(s, s_phi / g, R0, g, env.offset_m)
+    ineq("friction_margin", 1.0 - kappa * tpsi - env.min_friction_margin, 0.1)
     ineq("guide_overhang", (env.guide_overhang_m - s_hi) * 1e3, 1.0)
-    ineq("contact_force", (f["spring_N"] + f["inertia_N"] - env.min_contact_force_N * denom) / 100.0, 1.0)
 
+    # --- spring
     d, D, Na, L0 = x["wire_diameter_m"], x["mean_diameter_m"], x["active_coils"], x["free_length_m"]
     F_hi, F_lo = P + k * s_hi, P + k * s_lo
     y_max = P / k + s_hi
@@ -322,25 +381,35 @@ def build(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], s
     lo_c, hi_c = sp.index_margins(d, D, (env.min_spring_index, env.max_spring_index))
     ineq("spring_index", ca.vertcat(lo_c, hi_c), 1.0)
     if env.min_surge_ratio > 0:
-        f_cam = wbar / (2 * math.pi) / g
+        f_cam = max(sc.engine.omega_mean_rad_s for sc in scenarios) / (2 * math.pi) / g
         ineq("surge", sp.surge_margin(d, D, Na, mat.shear_modulus_Pa, mat.density_kg_m3, f_cam, env.min_surge_ratio), 0.1)
-    friction_loss = h * ca.sum1(Tm - Tc)
+    weights = np.array([sc.weight for sc in scenarios], dtype=float)
+    weights = weights / weights.sum()
+    friction_loss = sum(float(wj) * fj for wj, fj in zip(weights, frictions))
     if math.isfinite(env.max_spring_mass_kg):
         ineq("spring_mass", (env.max_spring_mass_kg - sq["spring_mass"]) / env.max_spring_mass_kg, 0.1)
     if math.isfinite(env.max_friction_loss_J):
         ineq("friction_loss", env.max_friction_loss_J - friction_loss, 1.0)
 
-    var = ca.sum1(dw * dw) / N
-    if slack:
-        objective = sum(sl for _, sl in slacks)
-    elif settings.friction_weight_rad_s_per_J > 0:
-        objective = ca.sqrt(var + 1e-12) + settings.friction_weight_rad_s_per_J * friction_loss
+    if objective == "worst-case" and len(scenarios) > 1:
+        t = B.var("worst_variance", 1, 0.0, np.inf, 1.0, 1.0)
+        B.con("epigraph", ca.vertcat(*[t - v for v in variances]), report=False)
+        var = t
     else:
-        objective = var
-    outputs = ca.Function("outputs", [B.vectors()[0]],
-                          [s, s_phi, s_phi2, omega, Tm, Tc, Te, k, sq["spring_mass"], friction_loss, var],
-                          ["x"], ["s", "s_phi", "s_phi2", "omega", "Tm", "Tc", "Te", "k", "spring_mass", "friction_loss", "var"])
-    return B, objective, outputs, [n for n, _ in slacks]
+        var = sum(float(wj) * vj for wj, vj in zip(weights, variances))
+    if slack:
+        obj = sum(sl for _, sl in slacks)
+    elif settings.friction_weight_rad_s_per_J > 0:
+        obj = ca.sqrt(var + 1e-12) + settings.friction_weight_rad_s_per_J * friction_loss
+    else:
+        obj = var
+    Tm0, Tc0, Te0 = torques[0]
+    names = ["s", "s_phi", "s_phi2", "omega", "Tm", "Tc", "Te", "k", "spring_mass", "friction_loss", "var"]
+    exprs = [s, s_phi, s_phi2, omegas[0], Tm0, Tc0, Te0, k, sq["spring_mass"], friction_loss, var]
+    names += [f"var_{j}" for j in range(len(scenarios))] + [f"friction_loss_{j}" for j in range(len(scenarios))]
+    exprs += variances + frictions
+    outputs = ca.Function("outputs", [B.vectors()[0]], exprs, ["x"], names)
+    return B, obj, outputs, [n for n, _ in slacks]
 
 
 @dataclasses.dataclass
@@ -425,8 +494,8 @@ def _result(B, outputs, sol, stats, seconds, status, conflicts=None):
                      out=out, conflicts=conflicts)
 
 
-def solve(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
-          init: dict | None = None, label: str = "nlp") -> NLPResult:
+def solve(scenarios, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
+          init: dict | None = None, label: str = "nlp", objective: str = "weighted") -> NLPResult:
     """Solve the design NLP; on failure, diagnose with the slack-relaxed NLP.
 
     Returns
@@ -438,7 +507,7 @@ def solve(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], s
         (``conflicts`` lists the groups and the slack each needs, in the
         group's scaled units); ``"failed"`` otherwise, with IPOPT's status.
     """
-    B, obj, outputs, _ = build(engine, env, variables, settings, init)
+    B, obj, outputs, _ = build(scenarios, env, variables, settings, init, objective=objective)
     sol, stats, seconds = solve_built(B, obj, settings, label)
     status_txt = str(stats.get("return_status"))
     gval = np.asarray(sol["g"]).ravel()
@@ -447,7 +516,7 @@ def solve(engine: EngineTorque, env: Envelope, variables: dict[str, Variable], s
     if status_txt in _OK_STATUSES and viol <= 1e-6:
         return _result(B, outputs, sol, stats, seconds, "optimal")
     # diagnose: same constraints with one slack per inequality group
-    Bs, objs, outs, names = build(engine, env, variables, settings, init, slack=True)
+    Bs, objs, outs, names = build(scenarios, env, variables, settings, init, slack=True, objective=objective)
     sol_s, stats_s, sec_s = solve_built(Bs, objs, dataclasses.replace(settings, max_iter=max(settings.max_iter, 500)),
                                         label + ":feasibility")
     xs = Bs.split_x(np.asarray(sol_s["x"]).ravel())
