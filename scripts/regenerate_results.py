@@ -1,0 +1,231 @@
+"""Regenerate results/: every shipped problem's outputs and results/README.md.
+
+    python scripts/regenerate_results.py            # everything (~15-30 min on 2 cores)
+    python scripts/regenerate_results.py --only gx120_idle gx120_seed_design
+    python scripts/regenerate_results.py --readme-only   # rebuild README.md from existing outputs
+
+Discovers problems/*.toml and picks the command from the sections present:
+
+* ``[design]``                  → ``balancecam solve`` (+ ``balancecam pareto --points 15`` for the
+                                  problems in PARETO_PROBLEMS, into results/<name>_pareto/)
+* ``[mechanism]`` w/o ``[design]`` → ``balancecam design-seed``
+* otherwise                      → ``balancecam simulate``
+
+each into results/<problem name>/, then writes report.md/report.html into
+every design folder (``balancecam report``) and results/README.md with each
+problem's headline figures next to the thesis' where it has one. A problem
+that fails is reported in the README (and the exit status is 1); the others
+are still regenerated.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PARETO_PROBLEMS = ("gx120_optimal",)
+PARETO_POINTS = 15
+
+# Thesis figures for the GX120 at 1500 rpm (thesis §3.3, §4.5-4.6; also in
+# shared/reference/seed_figures.toml), shown next to our results.
+THESIS = {
+    "stock_velocity_std_rad_s": 3.58,                  # experimental, stock engine with the mechanism's inertia
+    "stock_no_mechanism_velocity_std_rad_s": 3.74,     # experimental, stock engine alone
+    "experimental_with_mechanism_velocity_std_rad_s": 2.07,
+    "simulated_with_mechanism_velocity_std_rad_s": 1.56,
+    "simulated_omega_range_rad_s": (145.0, 155.0),     # Fig. 56
+    "spring": "d 4 mm, D 27 mm (OD 31), 5 active coils, 24.2 kN/m measured, preload 242 N",
+    "cam": "initial radius 50 mm, roller 8 mm",
+}
+
+
+def choose_command(problem) -> str:
+    if problem.design is not None:
+        return "solve"
+    if problem.mechanism is not None:
+        return "design-seed"
+    return "simulate"
+
+
+def run_problem(path: Path, results: Path, workers: int, log) -> dict:
+    from balancecam.cli import main as balancecam
+    from balancecam.problem import load_problem
+    from balancecam.report import write_report
+
+    problem = load_problem(path)
+    cmd = choose_command(problem)
+    out = results / problem.name
+    entry = {"problem": problem.name, "file": f"problems/{path.name}", "command": cmd, "folder": problem.name}
+    t0 = time.perf_counter()
+    argv = [cmd, str(path), "--out", str(out)] + (["--quiet"] if cmd == "solve" else [])
+    log(f"== balancecam {' '.join(argv)}")
+    rc = balancecam(argv)
+    entry["seconds"] = time.perf_counter() - t0
+    entry["rc"] = rc
+    if cmd != "simulate" and (out / "design.json").is_file():
+        write_report(out, html=True)
+    if cmd == "solve" and problem.name in PARETO_PROBLEMS:
+        pout = results / f"{problem.name}_pareto"
+        argv = ["pareto", str(path), "--points", str(PARETO_POINTS), "--workers", str(workers), "--html", "knee",
+                "--out", str(pout)]
+        log(f"== balancecam {' '.join(argv)}")
+        t0 = time.perf_counter()
+        entry["pareto_rc"] = balancecam(argv)
+        entry["pareto_seconds"] = time.perf_counter() - t0
+        entry["pareto_folder"] = pout.name
+    return entry
+
+
+# ---------------------------------------------------------------------------
+# README
+# ---------------------------------------------------------------------------
+
+
+def _f(v, digits=3):
+    return "n/a" if v is None else f"{v:.{digits}g}"
+
+
+def headline(results: Path, name: str) -> dict:
+    """Headline figures of one problem's result folder."""
+    folder = results / name
+    if (folder / "design.json").is_file():
+        r = json.loads((folder / "design.json").read_text())
+        if r.get("status") not in ("optimal", "evaluated"):
+            return {"status": r.get("status"), "note": r.get("message")}
+        m, s, c = r["metrics"], r["spring"], r["cam"]
+        bad = [k for k, v in r.get("constraints", {}).items() if not v["satisfied"]]
+        return {"status": r["status"], "stock": m["stock_velocity_std_rad_s"],
+                "residual": m["residual_velocity_std_rad_s"], "friction": m["friction_loss_J_per_cycle"],
+                "spring": (f"d {s['wire_diameter_m'] * 1e3:.2f} mm, D {s['mean_diameter_m'] * 1e3:.1f} mm, "
+                           f"{s['active_coils']:.2f} active coils, {s['rate_N_per_m'] * 1e-3:.1f} kN/m, "
+                           f"preload {s['preload_N']:.0f} N, {s['mass_kg'] * 1e3:.0f} g"),
+                "cam": (f"R0 {c['base_radius_m'] * 1e3:.1f} mm, outer {c['outer_radius_m'] * 1e3:.1f} mm, "
+                        f"lift {c['min_lift_m'] * 1e3:.1f}…{c['max_lift_m'] * 1e3:.1f} mm, "
+                        f"max |ψ| {c['max_pressure_angle_deg']:.1f}°"),
+                "violated": bad}
+    if (folder / "summary.json").is_file():
+        s = json.loads((folder / "summary.json").read_text())
+        return {"status": "simulated", "stock": s.get("omega_std_rad_s"),
+                "note": (f"speed {s.get('omega_min_rad_s', 0):.1f}–{s.get('omega_max_rad_s', 0):.1f} rad/s, "
+                         f"total torque peak {s.get('total_torque_peak_Nm', 0):.1f} N m"
+                         + (", stalls" if s.get("stalled") else ""))}
+    return {"status": "missing"}
+
+
+def thesis_column(name: str, command: str) -> str:
+    if not name.startswith("gx120"):
+        return "—"
+    t = THESIS
+    if command == "simulate":
+        return (f"stock {t['stock_no_mechanism_velocity_std_rad_s']} rad/s measured; simulated speed "
+                f"{t['simulated_omega_range_rad_s'][0]:.0f}–{t['simulated_omega_range_rad_s'][1]:.0f} rad/s")
+    return (f"stock {t['stock_velocity_std_rad_s']} rad/s (with mechanism inertia); with the mechanism "
+            f"{t['experimental_with_mechanism_velocity_std_rad_s']} measured / "
+            f"{t['simulated_with_mechanism_velocity_std_rad_s']} simulated rad/s; spring {t['spring']}")
+
+
+def write_readme(results: Path, entries: list[dict]) -> None:
+    lines = ["# results/", "",
+             "Outputs of every shipped problem (problems/*.toml), regenerated by one command:", "",
+             "    python scripts/regenerate_results.py", "",
+             "It picks the command by the sections present: `[design]` → `balancecam solve` (and "
+             f"`balancecam pareto --points {PARETO_POINTS}` for {', '.join(PARETO_PROBLEMS)}), `[mechanism]` without "
+             "`[design]` → `balancecam design-seed`, otherwise `balancecam simulate`; each into "
+             "`results/<problem name>/`. Design folders hold design.json, profile.csv, velocity.csv, cam.dxf, "
+             "cam.svg, spring.txt, plots and report.md / report.html (`balancecam report DIR` rewrites them). "
+             "Regenerate whenever the outputs change.", "",
+             "Speed std is the crank-speed standard deviation over one cycle in periodic steady state at the "
+             "verification step; \"stock\" includes the mechanism's added inertia without cam action (the "
+             "thesis' §4.5.1 baseline) for design problems, the bare engine for `simulate`.", "",
+             "| problem | command | stock speed std [rad/s] | residual speed std [rad/s] | friction [J/cycle] | "
+             "spring | cam | thesis | time [s] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for e in entries:
+        h = headline(results, e["folder"])
+        status = h.get("status")
+        extra = ""
+        if h.get("violated"):
+            extra = f" (violates: {', '.join(h['violated'])})"
+        if status not in ("optimal", "evaluated", "simulated"):
+            extra = f" **{status}**: {h.get('note') or ''}"
+        lines.append(f"| [{e['problem']}]({e['folder']}/) | {e['command']} | {_f(h.get('stock'))} | "
+                     f"{_f(h.get('residual'))}{extra} | {_f(h.get('friction'))} | {h.get('spring', h.get('note', ''))} | "
+                     f"{h.get('cam', '')} | {thesis_column(e['problem'], e['command'])} | {_f(e.get('seconds'), 3)} |")
+    for e in entries:
+        if not e.get("pareto_folder"):
+            continue
+        pj = results / e["pareto_folder"] / "pareto.json"
+        if not pj.is_file():
+            lines += ["", f"## {e['pareto_folder']}", "", "missing (pareto did not finish)"]
+            continue
+        s = json.loads(pj.read_text())
+        col = s["objective_column"]
+        lines += ["", f"## Pareto front: [{e['pareto_folder']}]({e['pareto_folder']}/)", "",
+                  f"{s['points']} points (ε-constraint on {col}), {s['feasible']} feasible, dominated "
+                  f"{s['dominated'] or 'none'}, failed {s['failed'] or 'none'}; {s['wall_seconds']:.0f} s wall "
+                  f"with {s['workers']} worker(s). ![front]({e['pareto_folder']}/pareto.png)", ""]
+        k = s.get("knee")
+        if k:
+            lines.append(f"Knee: [{k['design_dir']}]({e['pareto_folder']}/{k['design_dir']}/report.html), "
+                         f"{col} {k[col]:.3g}, residual std {k['residual_velocity_std_rad_s']:.3g} rad/s, spring "
+                         f"d {k['wire_diameter_m'] * 1e3:.2f} mm × D {k['mean_diameter_m'] * 1e3:.1f} mm × "
+                         f"{k['active_coils']:.1f} coils, preload {k['preload_N']:.0f} N.")
+        t = s.get("thesis")
+        if t:
+            tv = t["values"]
+            lines.append("")
+            lines.append(f"Thesis design ({t['problem']}'s mechanism built by the thesis' construction on the same "
+                         f"engine and limits): {col} {tv[col]:.3g}, residual std "
+                         f"{tv['residual_velocity_std_rad_s']:.3g} rad/s — **{t['position']}** the front (front std "
+                         f"there {_f(t.get('front_std_rad_s'))} rad/s)"
+                         + ("" if t["feasible"] else f"; it violates {', '.join(t['violated'])}") + ".")
+        lines += ["", f"| {col} | residual std [rad/s] |", "|---|---|"]
+        lines += [f"| {x:.4g} | {y:.4g} |" for x, y in zip(s["front"][col], s["front"]["residual_velocity_std_rad_s"])]
+    (results / "README.md").write_text("\n".join(lines) + "\n")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="Regenerate results/ for every problems/*.toml")
+    ap.add_argument("--only", nargs="+", metavar="NAME", help="only these problems (file stems or names)")
+    ap.add_argument("--results", default=str(ROOT / "results"), help="results folder (default results/)")
+    ap.add_argument("--workers", type=int, default=2, help="pareto workers (default 2)")
+    ap.add_argument("--readme-only", action="store_true", help="only rebuild README.md from existing outputs")
+    args = ap.parse_args(argv)
+    from balancecam.problem import load_problem
+
+    results = Path(args.results)
+    results.mkdir(parents=True, exist_ok=True)
+    index = results / "index.json"
+    old = {e["problem"]: e for e in json.loads(index.read_text())} if index.is_file() else {}
+    log = lambda msg: print(msg, file=sys.stderr, flush=True)
+    entries, rc = [], 0
+    for path in sorted((ROOT / "problems").glob("*.toml")):
+        problem = load_problem(path)
+        skip = args.readme_only or (args.only and path.stem not in args.only and problem.name not in args.only)
+        if skip:
+            prev = old.get(problem.name) or {"problem": problem.name, "file": f"problems/{path.name}",
+                                             "command": choose_command(problem), "folder": problem.name}
+            if problem.name in PARETO_PROBLEMS:
+                prev.setdefault("pareto_folder", f"{problem.name}_pareto")
+            entries.append(prev)
+            continue
+        try:
+            e = run_problem(path, results, args.workers, log)
+        except Exception as exc:  # keep going: one broken problem must not stop the others
+            log(f"!! {path.name}: {type(exc).__name__}: {exc}")
+            e = {"problem": problem.name, "file": f"problems/{path.name}", "command": choose_command(problem),
+                 "folder": problem.name, "rc": 1, "error": str(exc)}
+        rc |= int(bool(e.get("rc"))) | int(bool(e.get("pareto_rc")))
+        entries.append(e)
+    index.write_text(json.dumps(entries, indent=2) + "\n")
+    write_readme(results, entries)
+    log(f"wrote {results}/README.md")
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())

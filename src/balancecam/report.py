@@ -1,0 +1,414 @@
+"""The design report: ``report.md`` and a self-contained ``report.html`` for one design folder.
+
+Works from the folder alone (``design.json`` and the PNGs that
+:func:`balancecam.record.write_design` wrote), so it serves ``solve``,
+``design-seed`` and every ``pareto`` point, and can be re-run on an old
+folder with ``balancecam report DESIGN_DIR``. The report holds the problem,
+the design (spring and cam tables), every constraint with value, limit,
+margin and OK/violated, stock vs balanced speed and torque, the cam coloured
+by pressure angle, the spring's working range (force–deflection), and the
+lower bound and verification figures (``n/a`` where the folder has none,
+e.g. ``design-seed``).
+"""
+
+from __future__ import annotations
+
+import base64
+import html as _html
+import json
+import math
+from pathlib import Path
+
+from .errors import UserError
+
+# (key, label, scale, unit) for the spring table; scale turns SI into the shown unit
+SPRING_ROWS = (
+    ("material", "material", None, ""), ("ends", "ends", None, ""),
+    ("wire_diameter_m", "wire diameter d", 1e3, "mm"), ("mean_diameter_m", "mean diameter D", 1e3, "mm"),
+    ("outer_diameter_m", "outer diameter D + d", 1e3, "mm"), ("active_coils", "active coils", 1.0, "-"),
+    ("total_coils", "total coils", 1.0, "-"), ("free_length_m", "free length L0", 1e3, "mm"),
+    ("solid_length_m", "solid length Ls", 1e3, "mm"), ("rate_N_per_m", "rate k", 1e-3, "N/mm"),
+    ("preload_N", "preload (force at zero lift)", 1.0, "N"), ("min_force_N", "min working force", 1.0, "N"),
+    ("max_force_N", "max working force", 1.0, "N"), ("max_deflection_m", "max deflection", 1e3, "mm"),
+    ("max_shear_stress_Pa", "max shear stress", 1e-6, "MPa"),
+    ("allowable_shear_stress_Pa", "allowable shear stress", 1e-6, "MPa"),
+    ("solid_shear_stress_Pa", "shear stress at solid", 1e-6, "MPa"),
+    ("fatigue_safety_factor", "fatigue safety factor", 1.0, "-"), ("mass_kg", "mass (active coils)", 1e3, "g"),
+    ("surge_frequency_Hz", "surge frequency", 1.0, "Hz"),
+    ("stored_energy_swing_J", "stored-energy swing", 1.0, "J"),
+)
+CAM_ROWS = (
+    ("gear_ratio", "gear ratio (crank turns per cam turn)", 1.0, "-"),
+    ("base_radius_m", "pitch radius at zero lift R0", 1e3, "mm"),
+    ("roller_radius_m", "roller radius", 1e3, "mm"), ("offset_m", "follower offset", 1e3, "mm"),
+    ("min_lift_m", "min lift", 1e3, "mm"), ("max_lift_m", "max lift", 1e3, "mm"),
+    ("outer_radius_m", "outer (surface) radius", 1e3, "mm"),
+    ("base_circle_radius_m", "smallest pitch radius", 1e3, "mm"),
+    ("base_circle_at_crank_deg", "smallest radius at crank", 1.0, "deg"),
+    ("max_pressure_angle_deg", "max |pressure angle|", 1.0, "deg"),
+    ("min_curvature_radius_m", "min convex surface curvature radius", 1e3, "mm"),
+    ("undercut", "undercut", None, ""), ("smoothing_window_deg", "smoothing window", 1.0, "deg crank"),
+    ("bore_diameter_m", "bore", 1e3, "mm"), ("keyway_width_m", "keyway width", 1e3, "mm"),
+    ("keyway_depth_m", "keyway depth", 1e3, "mm"),
+    ("effective_follower_mass_kg", "follower + spring/3 mass", 1e3, "g"),
+    ("added_inertia_kg_m2", "added inertia (at the crank)", 1e6, "g m²"),
+)
+METRIC_ROWS = (
+    ("velocity_std_rad_s", "crank-speed std", "rad/s"),
+    ("velocity_amplitude_rad_s", "crank-speed amplitude (max − min)", "rad/s"),
+    ("torque_std_Nm", "torque std", "N m"),
+    ("torque_amplitude_Nm", "torque amplitude (max − min)", "N m"),
+)
+# thesis figures (shared/reference/seed_figures.toml, §4.5–4.6) shown next to the GX120 idle results
+THESIS_GX120 = {"stock_velocity_std_rad_s": 3.58, "experimental_velocity_std_rad_s": 2.07,
+                "simulated_velocity_std_rad_s": 1.56}
+
+
+def _fmt(v, scale=1.0, digits=4) -> str:
+    if v is None:
+        return "n/a"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (list, tuple)):
+        return ", ".join(_fmt(x, scale, digits) for x in v)
+    try:
+        x = float(v) * (scale if scale is not None else 1.0)
+    except (TypeError, ValueError):
+        return str(v)
+    if not math.isfinite(x):
+        return "n/a"
+    return f"{x:.{digits}g}"
+
+
+def constraint_margin(c: dict) -> tuple[float | None, float | None]:
+    """(absolute, relative) margin of a constraint record; positive = satisfied with room.
+
+    ``kind = max``: limit − value; ``kind = min``: value − limit. The relative
+    margin divides by |limit| (None when the limit is 0 or missing).
+    """
+    v, lim = c.get("value"), c.get("limit")
+    if v is None or lim is None:
+        return None, None
+    a = (lim - v) if c.get("kind") == "max" else (v - lim)
+    return a, (a / abs(lim) if lim else None)
+
+
+def allowable_force(spring: dict) -> float | None:
+    """Spring force at the allowable shear stress [N], from a design record's spring section.
+
+    Parameters
+    ----------
+    spring : dict
+        ``max_force_N`` [N], ``max_shear_stress_Pa`` [Pa] (the corrected stress
+        at that force) and ``allowable_shear_stress_Pa`` [Pa].
+
+    Notes
+    -----
+    The corrected shear stress τ = K_B 8 F D / (π d³) (Shigley Eq. 10-7 with
+    the Bergsträsser factor, or Wahl's) is proportional to F for a given
+    spring, so F_allow = F_max τ_allow / τ_max whatever the correction factor.
+    """
+    tau, allow, fmax = (spring.get(k) for k in ("max_shear_stress_Pa", "allowable_shear_stress_Pa", "max_force_N"))
+    if not tau or not allow or fmax is None:
+        return None
+    return float(fmax) * float(allow) / float(tau)
+
+
+def spring_range_plot(spring: dict, path: Path) -> bool:
+    """Force–deflection plot of the spring's working range [PNG]; False when data are missing.
+
+    Notes
+    -----
+    The force law is F = k y with the design's rate k (measured or Eq. 47);
+    the allowable-stress force is :func:`allowable_force`; the solid force is
+    k (L0 − Ls).
+    """
+    need = ("rate_N_per_m", "preload_N", "min_force_N", "max_force_N", "free_length_m", "solid_length_m")
+    if any(spring.get(k) is None for k in need):
+        return False
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    k = float(spring["rate_N_per_m"])
+    solid = k * (float(spring["free_length_m"]) - float(spring["solid_length_m"]))
+    f_allow = allowable_force(spring)
+    fmin, fmax, P = float(spring["min_force_N"]), float(spring["max_force_N"]), float(spring["preload_N"])
+    top = max(solid, fmax, f_allow or 0.0) * 1.08
+    y = np.linspace(0.0, top / k, 50)
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    ax.plot(y * 1e3, k * y, color="0.3", lw=1.2, label=f"F = k y, k = {k * 1e-3:.2f} N/mm")
+    ax.axhspan(fmin, fmax, color="C0", alpha=0.2, label=f"working range {fmin:.0f}–{fmax:.0f} N")
+    for f, lab, st in ((P, "preload (zero lift)", "o"), (fmin, "min working force", "v"),
+                       (fmax, "max working force", "^"), (solid, "solid", "s")):
+        ax.plot(f / k * 1e3, f, st, ms=7, label=f"{lab}: {f:.0f} N at {f / k * 1e3:.1f} mm")
+    if f_allow is not None:
+        ax.axhline(f_allow, color="C3", ls="--", lw=1.0, label=f"allowable-stress force {f_allow:.0f} N")
+    ax.set_xlabel("deflection from free length [mm]")
+    ax.set_ylabel("spring force [N]")
+    ax.set_xlim(0, top / k * 1e3)
+    ax.set_ylim(0, top)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title("spring working range")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return True
+
+
+# ---------------------------------------------------------------------------
+# the document as blocks, rendered to Markdown and HTML
+# ---------------------------------------------------------------------------
+
+
+def _table(header, rows):
+    return ("table", list(header), [list(r) for r in rows])
+
+
+def report_blocks(record: dict, folder: Path) -> list:
+    """The report's content as a list of blocks (``h1``/``h2``/``p``/``table``/``img``)."""
+    r = record
+    m = r.get("metrics", {})
+    status = r.get("status", "?")
+    blocks = [("h1", f"balancecam design report: {r.get('problem', '?')}")]
+    prob = _problem_info(r)
+    blocks.append(("p", f"Status **{status}**, produced by `{r.get('kind', r.get('solver', {}) and 'nlp')}`"
+                        f" (balancecam {r.get('balancecam_version', '?')})."
+                        + (f" Every constraint is met at the verification step." if r.get("all_constraints_satisfied")
+                           else (" **Some constraints are violated** (see the table)." if "constraints" in r else ""))))
+    blocks.append(("h2", "Problem"))
+    eng = r.get("engine", {})
+    rows = [("problem", r.get("problem", "?")), ("description", prob.get("description") or "n/a"),
+            ("problem file", r.get("problem_file") or "n/a"), ("engine speed", f"{_fmt(eng.get('speed_rpm'))} rpm"),
+            ("cycle", _fmt(eng.get("cycle"))), ("torque source", _fmt(eng.get("torque_source"))),
+            ("engine inertia", f"{_fmt(eng.get('inertia_kg_m2'))} kg m²")]
+    rows += prob.get("rows", [])
+    if r.get("pareto"):
+        pr = r["pareto"]
+        rows.append(("Pareto point", f"objective {pr.get('objective')}, ε = {_fmt(pr.get('epsilon'))} "
+                                     f"({pr.get('override')}; n/a = unconstrained anchor)"))
+    blocks.append(_table(("item", "value"), rows))
+    if status not in ("optimal", "evaluated"):
+        blocks.append(("p", f"No design: {r.get('message', 'the solver did not return one')}."))
+        conf = r.get("conflicts") or {}
+        if conf:
+            blocks.append(_table(("conflicting constraint group", "slack needed (scaled units)"),
+                                 [(k, _fmt(v)) for k, v in conf.items()]))
+        _solver_blocks(blocks, r)
+        return blocks
+
+    blocks.append(("h2", "Speed and torque: stock vs balanced"))
+    rows = []
+    for key, label, unit in METRIC_ROWS:
+        s, b = m.get(f"stock_{key}"), m.get(f"residual_{key}")
+        ratio = _fmt(b / s, digits=3) if s and b is not None else "n/a"
+        rows.append((label, unit, _fmt(s), _fmt(b), ratio))
+    rows.append(("guide friction loss per cycle", "J", "n/a", _fmt(m.get("friction_loss_J_per_cycle")), ""))
+    rows.append(("engine alone (no mechanism inertia) speed std", "rad/s", _fmt(m.get("bare_engine_velocity_std_rad_s")),
+                 "", ""))
+    blocks.append(_table(("quantity", "unit", "stock (mechanism inertia, no cam)", "balanced", "balanced / stock"), rows))
+    if str(r.get("problem", "")).startswith("gx120"):
+        t = THESIS_GX120
+        blocks.append(("p", f"Thesis (GX120 at 1500 rpm, §4.5–4.6): stock {t['stock_velocity_std_rad_s']} rad/s with "
+                            f"the mechanism's inertia; with the mechanism {t['experimental_velocity_std_rad_s']} rad/s "
+                            f"measured, {t['simulated_velocity_std_rad_s']} rad/s simulated."))
+    for name, cap in (("speed.png", "crank speed over one cycle"), ("torque.png", "torques")):
+        if (folder / name).is_file():
+            blocks.append(("img", name, cap))
+
+    blocks.append(("h2", "Constraints"))
+    rows = []
+    for name, c in (r.get("constraints") or {}).items():
+        a, rel = constraint_margin(c)
+        bound = "≤" if c.get("kind") == "max" else "≥"
+        rows.append((name, _fmt(c.get("value")), f"{bound} {_fmt(c.get('limit'))}", c.get("unit", ""),
+                     _fmt(a), "n/a" if rel is None else f"{100 * rel:.3g} %",
+                     "OK" if c.get("satisfied") else "**violated**"))
+    blocks.append(_table(("constraint", "value", "limit", "unit", "margin", "margin / limit", "status"), rows))
+
+    blocks.append(("h2", "Cam"))
+    cam = r.get("cam", {})
+    blocks.append(_table(("item", "value", "unit"),
+                         [(lab, _fmt(cam.get(k), sc), u) for k, lab, sc, u in CAM_ROWS if k in cam]))
+    if (folder / "cam.png").is_file():
+        blocks.append(("img", "cam.png", "the cam, coloured by |pressure angle|"))
+    exp = r.get("export") or {}
+    if exp:
+        files = ", ".join(exp.get("files", []))
+        extra = f" Skipped: {exp['skipped']} ({exp.get('reason')})." if exp.get("skipped") else ""
+        blocks.append(("p", f"Cut and order files: {files or 'none'}.{extra}"))
+
+    blocks.append(("h2", "Spring"))
+    sp = r.get("spring", {})
+    blocks.append(_table(("item", "value", "unit"),
+                         [(lab, _fmt(sp.get(k), sc), u) for k, lab, sc, u in SPRING_ROWS if k in sp]))
+    for w in sp.get("warnings") or []:
+        blocks.append(("p", f"Warning: {w}"))
+    if (folder / "spring_range.png").is_file():
+        blocks.append(("img", "spring_range.png", "spring working range (force–deflection)"))
+
+    blocks.append(("h2", "Lower bound and verification"))
+    ver = r.get("verification") or {}
+    lb = m.get("lower_bound_velocity_std_rad_s")
+    rows = [("convex lower bound on residual speed std", _fmt(lb), "rad/s"),
+            ("residual speed std (verification simulation)", _fmt(m.get("residual_velocity_std_rad_s")), "rad/s"),
+            ("NLP's own residual speed std", _fmt(ver.get("nlp_velocity_std_rad_s")), "rad/s"),
+            ("NLP grid step", _fmt(ver.get("nlp_grid_step_deg")), "deg"),
+            ("verification step", _fmt(ver.get("verification_step_deg")), "deg"),
+            ("NLP vs verification difference",
+             "n/a" if ver.get("relative_difference") is None else f"{100 * ver['relative_difference']:.3g} %", ""),
+            ("NLP friction loss", _fmt(ver.get("nlp_friction_loss_J_per_cycle")), "J"),
+            ("verification friction loss", _fmt(ver.get("verification_friction_loss_J_per_cycle")), "J")]
+    blocks.append(_table(("item", "value", "unit"), rows))
+    if not ver and lb is None:
+        blocks.append(("p", "n/a: this design was not optimised (no bound, no NLP to verify)."))
+    _solver_blocks(blocks, r)
+    if r.get("construction"):
+        blocks.append(("h2", "Thesis construction"))
+        blocks.append(_table(("item", "value"), [(k, _fmt(v)) for k, v in r["construction"].items()]))
+    if r.get("preload_study"):
+        blocks.append(("h2", "Preload study (same cam, other preloads; thesis §4.5.2)"))
+        blocks.append(_table(("preload [N]", "speed std [rad/s]", "amplitude [rad/s]", "friction [J/cycle]",
+                              "min contact force [N]", "all constraints met"),
+                             [(_fmt(s.get("preload_N")), _fmt(s.get("residual_velocity_std_rad_s")),
+                               _fmt(s.get("residual_velocity_amplitude_rad_s")),
+                               _fmt(s.get("friction_loss_J_per_cycle")), _fmt(s.get("min_contact_force_N")),
+                               _fmt(s.get("all_constraints_satisfied"))) for s in r["preload_study"]]))
+    return blocks
+
+
+def _solver_blocks(blocks, r):
+    sol = r.get("solver")
+    if sol:
+        blocks.append(("h2", "Solver"))
+        blocks.append(_table(("item", "value"), [(k, _fmt(v)) for k, v in sol.items()]))
+    b = r.get("bound")
+    if b:
+        blocks.append(_table(("convex bound", "value"), [(k, _fmt(v)) for k, v in b.items()]))
+
+
+def _problem_info(record: dict) -> dict:
+    """Description and envelope rows from the problem file, when it can still be read."""
+    path = record.get("problem_file")
+    if not path or not Path(path).is_file():
+        return {}
+    from .errors import ProblemError
+    from .problem import load_problem
+
+    try:
+        p = load_problem(path)
+    except (ProblemError, UserError):
+        return {}
+    rows = []
+    if p.mechanism is not None:
+        f = p.mechanism.follower
+        rows += [("follower mass", f"{f.mass_kg:g} kg"),
+                 ("guides", f"spacing {f.guide_spacing_m * 1e3:g} mm, overhang {f.guide_overhang_m * 1e3:g} mm, "
+                            f"μ bushing {f.friction_bushing:g}, μ guide {f.friction_guide:g}")]
+    if p.design is not None:
+        free = [k for k in ("smoothing_window_deg", "wire_diameter_m", "mean_diameter_m", "active_coils",
+                            "free_length_m", "preload_N", "base_radius_m")
+                if not getattr(p.design.variables, k).fixed]
+        rows.append(("free design variables", ", ".join(free) + f", {p.design.lift.nodes} lift nodes"))
+    return {"description": p.description, "rows": rows}
+
+
+def _md_cell(s) -> str:
+    return str(s).replace("|", "\\|").replace("\n", " ")
+
+
+def render_markdown(blocks) -> str:
+    out = []
+    for b in blocks:
+        if b[0] == "h1":
+            out.append(f"# {b[1]}\n")
+        elif b[0] == "h2":
+            out.append(f"\n## {b[1]}\n")
+        elif b[0] == "p":
+            out.append(b[1] + "\n")
+        elif b[0] == "table":
+            out.append("| " + " | ".join(_md_cell(h) for h in b[1]) + " |")
+            out.append("|" + "---|" * len(b[1]))
+            out += ["| " + " | ".join(_md_cell(c) for c in row) + " |" for row in b[2]]
+            out.append("")
+        elif b[0] == "img":
+            out.append(f"![{b[2]}]({b[1]})\n")
+    return "\n".join(out) + "\n"
+
+
+def _inline(s: str) -> str:
+    """Escape, then the two Markdown inline forms used here: **bold** and `code`."""
+    import re
+
+    t = _html.escape(str(s))
+    t = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", t)
+    return re.sub(r"`(.+?)`", r"<code>\1</code>", t)
+
+
+_CSS = ("body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;color:#222}"
+        "table{border-collapse:collapse;margin:0.5em 0 1em}td,th{border:1px solid #bbb;padding:2px 8px;"
+        "text-align:left;font-size:0.9em}th{background:#eee}img{max-width:100%}strong{color:#b00}"
+        "figure{margin:1em 0}figcaption{font-size:0.85em;color:#555}")
+
+
+def render_html(blocks, folder: Path) -> str:
+    """Self-contained HTML: images embedded as base64 PNG data URIs."""
+    title = next((b[1] for b in blocks if b[0] == "h1"), "balancecam report")
+    out = ["<!DOCTYPE html>", "<html><head><meta charset='utf-8'>", f"<title>{_html.escape(title)}</title>",
+           f"<style>{_CSS}</style></head><body>"]
+    for b in blocks:
+        if b[0] in ("h1", "h2"):
+            out.append(f"<{b[0]}>{_inline(b[1])}</{b[0]}>")
+        elif b[0] == "p":
+            out.append(f"<p>{_inline(b[1])}</p>")
+        elif b[0] == "table":
+            out.append("<table><tr>" + "".join(f"<th>{_inline(h)}</th>" for h in b[1]) + "</tr>")
+            out += ["<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in row) + "</tr>" for row in b[2]]
+            out.append("</table>")
+        elif b[0] == "img":
+            data = base64.b64encode((folder / b[1]).read_bytes()).decode("ascii")
+            out.append(f"<figure><img alt='{_html.escape(b[2])}' src='data:image/png;base64,{data}'>"
+                       f"<figcaption>{_html.escape(b[2])}</figcaption></figure>")
+    out.append("</body></html>")
+    return "\n".join(out) + "\n"
+
+
+def write_report(folder, *, html: bool = True) -> list[str]:
+    """Write ``report.md`` (and ``report.html``) into a design folder.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        A design folder with ``design.json`` (as written by ``solve``,
+        ``design-seed`` or a ``pareto`` point).
+    html : bool
+        Also write the self-contained ``report.html``.
+
+    Returns
+    -------
+    list of str
+        The files written (``spring_range.png`` when the spring data allow it).
+    """
+    folder = Path(folder)
+    path = folder / "design.json"
+    if not path.is_file():
+        raise UserError(f"{folder}: no design.json (not a design folder)")
+    try:
+        record = json.loads(path.read_text())
+    except json.JSONDecodeError as exc:
+        raise UserError(f"{path}: not valid JSON: {exc}") from None
+    files = []
+    if record.get("spring") and spring_range_plot(record["spring"], folder / "spring_range.png"):
+        files.append("spring_range.png")
+    blocks = report_blocks(record, folder)
+    (folder / "report.md").write_text(render_markdown(blocks))
+    files.append("report.md")
+    if html:
+        (folder / "report.html").write_text(render_html(blocks, folder))
+        files.append("report.html")
+    return files

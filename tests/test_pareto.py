@@ -1,0 +1,213 @@
+"""Pareto sweep: front bookkeeping (closed forms), and a coarse 4-point front end to end.
+
+The full 15-point front of problems/gx120_optimal.toml is checked by
+benchmarks/pareto_front.py (15 NLPs: too slow for the suite).
+"""
+
+import csv
+import glob
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from balancecam import spring as sp
+from balancecam.cli import main as balancecam
+from balancecam.errors import UserError
+from balancecam.optimize import pareto
+from balancecam.problem import load_problem
+
+PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
+
+
+# ---------------------------------------------------------------------------
+# pure functions
+# ---------------------------------------------------------------------------
+
+
+def test_knee_of_a_quarter_circle_is_at_45_degrees():
+    # Front on the arc (x−1)² + (y−1)² = 1, x, y ∈ [0, 1] (both axes already
+    # span [0, 1]). The chord joins (0, 1) and (1, 0); the farthest arc point
+    # from it is x = y = 1 − 1/√2 (closed form). With 201 points the nearest
+    # sample is within half a step (0.0025 in x) of it.
+    t = np.linspace(0, 0.5 * np.pi, 201)
+    x, y = 1 - np.sin(t), 1 - np.cos(t)
+    i = pareto.knee_index(x, y)
+    assert abs(x[i] - (1 - 1 / math.sqrt(2))) <= 0.0025
+
+
+def test_knee_does_not_depend_on_units():
+    # Scaling one axis (J → mJ) must not move the knee: axes are normalised.
+    x = np.array([0.1, 0.3, 0.5, 0.9, 1.2])
+    y = np.array([3.0, 1.0, 0.6, 0.3, 0.2])
+    assert pareto.knee_index(x, y) == pareto.knee_index(1e3 * x, y) == 1
+    assert pareto.knee_index(x[:2], y[:2]) is None  # no interior point
+
+
+def test_dominated_mask_against_brute_force():
+    # Random point clouds: compare with the textbook definition written out
+    # independently (weak dominance in both, strict in one), feasible only.
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        x, y = rng.random(12), rng.random(12)
+        x[3], y[3] = x[4], y[4]  # a duplicate: neither dominates the other
+        feas = rng.random(12) > 0.2
+        want = np.array([feas[p] and any(feas[q] and x[q] <= x[p] and y[q] <= y[p] and (x[q] < x[p] or y[q] < y[p])
+                                         for q in range(12)) for p in range(12)])
+        np.testing.assert_array_equal(pareto.dominated_mask(x, y, feas), want)
+
+
+def test_epsilon_levels_uniform_between_floor_and_anchor():
+    eps = pareto.epsilon_levels(0.0, 1.5, 15)
+    np.testing.assert_allclose(eps, 0.1 * np.arange(1, 15), rtol=1e-12)
+    with pytest.raises(UserError, match="no trade-off"):
+        pareto.epsilon_levels(1.0, 1.0, 4)
+    with pytest.raises(UserError, match="at least 2"):
+        pareto.epsilon_levels(0.0, 1.0, 1)
+
+
+def test_spring_mass_floor_is_the_lightest_spring_of_the_box():
+    # ρ π² d² D Na / 4 (wire length π D Na, section π d²/4) at the lower bounds
+    # of gx120_optimal: d = 2 mm, D = 15 mm, Na = 3, music wire 7850 kg/m³.
+    p = load_problem(PROBLEMS / "gx120_optimal.toml")
+    rho = sp.get_material("music_wire").density_kg_m3
+    want = rho * math.pi**2 * 0.002**2 * 0.015 * 3.0 / 4.0
+    assert pareto.objective_floor(p, pareto.get_objective("spring_mass")) == pytest.approx(want, rel=1e-12)
+    # outer radius: the zero-lift cam surface, R0 (fixed 50 mm) − roller (8 mm)
+    assert pareto.objective_floor(p, pareto.get_objective("outer_radius")) == pytest.approx(0.042, rel=1e-12)
+
+
+def test_compare_with_front_positions():
+    fx, fy = np.array([0.2, 0.6, 1.0]), np.array([2.0, 0.8, 0.4])
+    th = lambda x, y: {"values": {"friction_loss_J_per_cycle": x, "residual_velocity_std_rad_s": y}}
+    col = "friction_loss_J_per_cycle"
+    # at x = 0.4 the front interpolates linearly to (2.0 + 0.8) / 2 = 1.4
+    r = pareto.compare_with_front(fx, fy, th(0.4, 2.0), col)
+    assert r["position"] == "above" and r["front_std_rad_s"] == pytest.approx(1.4, rel=1e-12)
+    assert pareto.compare_with_front(fx, fy, th(0.4, 1.0), col)["position"] == "below"
+    assert pareto.compare_with_front(fx, fy, th(0.4, 1.401), col)["position"] == "on"
+    r = pareto.compare_with_front(fx, fy, th(1.3, 0.5), col)
+    assert r["position"] == "beyond-right" and r["thesis_at_or_above"]
+    assert not pareto.compare_with_front(fx, fy, th(1.3, 0.3), col)["thesis_at_or_above"]
+
+
+def test_front_checks_flag_an_increase():
+    eps = np.array([0.1, 0.2, np.inf, 0.3])
+    ok = pareto.front_checks(eps, [3.0, 2.0, 0.5, 1.0], [True] * 4)
+    assert ok["monotone"] and ok["all_feasible"]
+    bad = pareto.front_checks(eps, [3.0, 2.0, 0.5, 2.5], [True, True, True, False])
+    assert not bad["monotone"] and bad["increases"] == [(1, 3)] and not bad["all_feasible"]
+
+
+def test_every_shipped_problem_survives_the_trip_to_a_worker():
+    # The problem goes to worker processes as TOML tables and is validated
+    # again there; it must come back equal (frozen dataclasses compare by value).
+    for f in sorted(glob.glob(str(PROBLEMS / "*.toml"))):
+        p = load_problem(f)
+        assert pareto.problem_from_payload(pareto.problem_payload(p)) == p, f
+
+
+def test_thesis_problem_is_found_next_to_the_optimal_one():
+    # gx120_seed_design.toml has the same [engine], a [mechanism] and no [design]
+    cmp = pareto.find_compare_problem(PROBLEMS / "gx120_optimal.toml")
+    assert cmp is not None and cmp.name == "gx120_seed_design"
+
+
+def test_pareto_cli_errors_are_one_line(capsys):
+    assert balancecam(["pareto", str(PROBLEMS / "gx120_idle.toml")]) == 2
+    assert "needs [mechanism] and [design]" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------------------
+# a coarse front end to end
+# ---------------------------------------------------------------------------
+
+
+def coarse_problem(tmp_path: Path, name="coarse") -> Path:
+    """gx120_optimal.toml with a coarser NLP (4° grid, 36 nodes) and a 1° verification.
+
+    The larger constraint back-off (1 % instead of 0.2 %) keeps the 4°-grid
+    designs feasible at the 1° check (the pressure angle peaks between grid
+    points); the physics is unchanged.
+    """
+    text = (PROBLEMS / "gx120_optimal.toml").read_text()
+    subs = [(r'name = "gx120_optimal"', f'name = "{name}"'), (r"crank_step_deg = 0\.5", "crank_step_deg = 1.0"),
+            (r"nodes = 72", "nodes = 36"), (r"grid_step_deg = 2\.0", "grid_step_deg = 4.0"),
+            (r"verify_step_deg = 0\.5", "verify_step_deg = 1.0\nconstraint_backoff = 0.01")]
+    for pat, rep in subs:
+        text, n = re.subn(pat, rep, text, count=1)
+        assert n == 1, pat
+    path = tmp_path / f"{name}.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="module")
+def coarse_front(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("pareto")
+    prob = coarse_problem(tmp)
+    out = tmp / "front"
+    rc = balancecam(["pareto", str(prob), "--points", "4", "--workers", "2", "--html", "knee",
+                     "--compare", str(PROBLEMS / "gx120_seed_design.toml"), "--out", str(out)])
+    assert rc == 0
+    with open(out / "pareto.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    return prob, out, rows, json.loads((out / "pareto.json").read_text())
+
+
+def test_coarse_front_is_monotone_feasible_and_above_the_thesis(coarse_front):
+    prob, out, rows, summ = coarse_front
+    eps = np.array([float(r["epsilon"]) for r in rows])
+    std = np.array([float(r["residual_velocity_std_rad_s"]) for r in rows])
+    fric = np.array([float(r["friction_loss_J_per_cycle"]) for r in rows])
+    feas = np.array([r["feasible"] == "1" for r in rows])
+    chk = pareto.front_checks(eps, std, feas, summ["thesis"])
+    assert chk["all_feasible"] and chk["monotone"], (chk, std)
+    # each ε point uses its friction budget (the ε-constraint is active: more
+    # friction would buy smoothness) within the NLP's 1 % back-off
+    np.testing.assert_array_less(fric[:-1], eps[:-1] * (1 + 1e-6))
+    np.testing.assert_allclose(fric[:-1], eps[:-1], rtol=0.03)
+    # the ε levels are j f_max / 4 of the anchor's friction
+    np.testing.assert_allclose(eps[:-1], fric[-1] * np.arange(1, 4) / 4, rtol=1e-9)
+    # the thesis design (its own construction, same engine and limits) is no better than the front
+    assert summ["thesis"]["thesis_at_or_above"]
+    assert summ["knee"] is None or rows[summ["knee"]["index"]]["knee"] == "1"
+
+
+def test_coarse_front_writes_a_solve_format_folder_per_point(coarse_front):
+    prob, out, rows, summ = coarse_front
+    assert (out / "pareto.png").stat().st_size > 10_000
+    for r in rows:
+        d = out / r["design_dir"]
+        rec = json.loads((d / "design.json").read_text())
+        assert rec["status"] == "optimal"
+        for f in ("profile.csv", "velocity.csv", "cam.dxf", "spring.txt", "speed.png", "report.md"):
+            assert (d / f).is_file(), f
+        # the row's numbers are the design's
+        assert float(r["residual_velocity_std_rad_s"]) == pytest.approx(
+            rec["metrics"]["residual_velocity_std_rad_s"], rel=1e-9)
+        assert float(r["wire_diameter_m"]) == pytest.approx(rec["spring"]["wire_diameter_m"], rel=1e-9)
+    knee = summ["knee"]
+    if knee is not None:
+        assert (out / knee["design_dir"] / "report.html").is_file()
+
+
+def test_dask_cluster_gives_the_process_pool_numbers(coarse_front, tmp_path):
+    # Same tasks, same warm starts → the same IPOPT runs: with 2 points the
+    # only ε level is f_max/2, which the 4-point sweep also solved from the
+    # same start (the anchor), so the numbers must agree to round-off.
+    distributed = pytest.importorskip("dask.distributed")
+    prob, out, rows, summ = coarse_front
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None,
+                                  processes=True) as cluster:
+        rc = balancecam(["pareto", str(prob), "--points", "2", "--scheduler", cluster.scheduler_address,
+                         "--compare", "none", "--html", "none", "--out", str(tmp_path / "dask")])
+    assert rc == 0
+    with open(tmp_path / "dask" / "pareto.csv", newline="") as fh:
+        drows = list(csv.DictReader(fh))
+    want = {float(r["epsilon"]): float(r["residual_velocity_std_rad_s"]) for r in rows}
+    for r in drows:
+        assert float(r["residual_velocity_std_rad_s"]) == pytest.approx(want[float(r["epsilon"])], rel=1e-9)

@@ -1,0 +1,109 @@
+"""The design report: tables against design.json, embedded plots, spring working range."""
+
+import base64
+import json
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+from balancecam import spring as sp
+from balancecam.cli import main as balancecam
+from balancecam.report import allowable_force, constraint_margin, write_report
+
+PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
+
+
+@pytest.fixture(scope="module")
+def seed_folder(tmp_path_factory):
+    """A design-seed folder of the thesis mechanism (~2 s)."""
+    out = tmp_path_factory.mktemp("report") / "seed"
+    assert balancecam(["design-seed", str(PROBLEMS / "gx120_seed_design.toml"), "--out", str(out)]) == 0
+    return out
+
+
+def test_margins_closed_form():
+    # max: limit − value; min: value − limit; relative to |limit|
+    assert constraint_margin({"value": 25.0, "limit": 30.0, "kind": "max"}) == pytest.approx((5.0, 5.0 / 30.0))
+    a, r = constraint_margin({"value": 10.0, "limit": 20.0, "kind": "min"})
+    assert a == pytest.approx(-10.0) and r == pytest.approx(-0.5)
+    assert constraint_margin({"value": 3.0, "limit": 0.0, "kind": "min"}) == (3.0, None)
+    assert constraint_margin({"value": None, "limit": None, "kind": "max"}) == (None, None)
+
+
+def test_allowable_force_matches_the_stress_formula(seed_folder):
+    # Independent check: the corrected stress of the design's spring at the
+    # reported allowable force equals the allowable stress (Bergsträsser,
+    # the problem's default correction), via balancecam.spring.shear_stress.
+    rec = json.loads((seed_folder / "design.json").read_text())
+    s = rec["spring"]
+    F = allowable_force(s)
+    tau = float(sp.shear_stress(F, s["wire_diameter_m"], s["mean_diameter_m"], "bergstrasser"))
+    assert tau == pytest.approx(s["allowable_shear_stress_Pa"], rel=1e-9)
+
+
+def test_report_lists_every_constraint_with_its_status(seed_folder):
+    write_report(seed_folder)
+    md = (seed_folder / "report.md").read_text()
+    rec = json.loads((seed_folder / "design.json").read_text())
+    for name, c in rec["constraints"].items():
+        row = next((l for l in md.splitlines() if l.startswith(f"| {name} |")), None)
+        assert row is not None, name
+        assert row.rstrip().endswith("| OK |") == c["satisfied"], row
+        if c["value"] is not None:
+            shown = float(row.split("|")[2])
+            # 4 significant digits in the table
+            assert shown == pytest.approx(c["value"], rel=5e-4)
+    # the thesis design violates limits (pressure angle, spring stress): the header says so
+    assert "**Some constraints are violated**" in md
+    # design-seed has neither bound nor verification
+    assert "| convex lower bound on residual speed std | n/a |" in md
+    assert "n/a: this design was not optimised" in md
+    # thesis figures next to the GX120 results
+    assert "2.07 rad/s measured, 1.56 rad/s simulated" in md
+
+
+def test_html_is_self_contained_and_embeds_the_folder_plots(seed_folder):
+    write_report(seed_folder)
+    html = (seed_folder / "report.html").read_text()
+    srcs = re.findall(r"src='([^']*)'", html)
+    assert srcs and all(s.startswith("data:image/png;base64,") for s in srcs)
+    assert not re.search(r"(href|src)=['\"]https?:", html)
+    embedded = {base64.b64decode(s.split(",", 1)[1]) for s in srcs}
+    for name in ("speed.png", "torque.png", "cam.png", "spring_range.png"):
+        assert (seed_folder / name).read_bytes() in embedded, name
+
+
+def test_report_of_a_solve_record_shows_bound_and_verification(seed_folder, tmp_path):
+    # A solve folder differs by its bound and verification sections: graft
+    # known numbers onto the seed record and read them back from the table.
+    rec = json.loads((seed_folder / "design.json").read_text())
+    rec["metrics"]["lower_bound_velocity_std_rad_s"] = 0.0123
+    rec["verification"] = {"nlp_velocity_std_rad_s": 1.98, "relative_difference": 0.0042,
+                           "nlp_grid_step_deg": 2.0, "verification_step_deg": 0.5}
+    d = tmp_path / "solve"
+    d.mkdir()
+    (d / "design.json").write_text(json.dumps(rec))
+    files = write_report(d, html=False)
+    md = (d / "report.md").read_text()
+    assert "| convex lower bound on residual speed std | 0.0123 | rad/s |" in md
+    assert "| NLP vs verification difference | 0.42 % |  |" in md
+    assert "report.html" not in files and "spring_range.png" in files
+
+
+def test_report_command(seed_folder, tmp_path, capsys):
+    assert balancecam(["report", str(seed_folder), "--no-html"]) == 0
+    assert "report.md" in capsys.readouterr().out
+    assert balancecam(["report", str(tmp_path)]) == 2
+    assert "neither a design folder" in capsys.readouterr().err
+
+
+def test_failed_design_gets_a_report(tmp_path):
+    # A non-optimal solve writes only design.json: the report says why.
+    rec = {"problem": "x", "status": "infeasible", "message": "the constraints cannot all hold",
+           "conflicts": {"pressure_angle": 0.31}, "solver": {"status": "Infeasible_Problem_Detected"}}
+    (tmp_path / "design.json").write_text(json.dumps(rec))
+    write_report(tmp_path)
+    md = (tmp_path / "report.md").read_text()
+    assert "No design: the constraints cannot all hold." in md and "| pressure_angle | 0.31 |" in md
