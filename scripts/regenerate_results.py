@@ -2,6 +2,7 @@
 
     python scripts/regenerate_results.py            # everything (~15-30 min on 2 cores)
     python scripts/regenerate_results.py --only gx120_idle gx120_seed_design
+    python scripts/regenerate_results.py --no-pareto     # everything but the Pareto sweeps
     python scripts/regenerate_results.py --readme-only   # rebuild README.md from existing outputs
 
 Discovers problems/*.toml and picks the command from the sections present:
@@ -51,7 +52,7 @@ def choose_command(problem) -> str:
     return "simulate"
 
 
-def run_problem(path: Path, results: Path, workers: int, log) -> dict:
+def run_problem(path: Path, results: Path, workers: int, log, pareto: bool = True) -> dict:
     from balancecam.cli import main as balancecam
     from balancecam.problem import load_problem
     from balancecam.report import write_report
@@ -70,13 +71,15 @@ def run_problem(path: Path, results: Path, workers: int, log) -> dict:
         write_report(out, html=True)
     if cmd == "solve" and problem.name in PARETO_PROBLEMS:
         pout = results / f"{problem.name}_pareto"
+        entry["pareto_folder"] = pout.name
+        if not pareto:
+            return entry
         argv = ["pareto", str(path), "--points", str(PARETO_POINTS), "--workers", str(workers), "--html", "knee",
                 "--out", str(pout)]
         log(f"== balancecam {' '.join(argv)}")
         t0 = time.perf_counter()
         entry["pareto_rc"] = balancecam(argv)
         entry["pareto_seconds"] = time.perf_counter() - t0
-        entry["pareto_folder"] = pout.name
     return entry
 
 
@@ -193,6 +196,7 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="+", metavar="NAME", help="only these problems (file stems or names)")
     ap.add_argument("--results", default=str(ROOT / "results"), help="results folder (default results/)")
     ap.add_argument("--workers", type=int, default=2, help="pareto workers (default 2)")
+    ap.add_argument("--no-pareto", action="store_true", help="do not re-run the Pareto sweeps (keep their folders)")
     ap.add_argument("--readme-only", action="store_true", help="only rebuild README.md from existing outputs")
     args = ap.parse_args(argv)
     from balancecam.problem import load_problem
@@ -214,7 +218,9 @@ def main(argv=None) -> int:
             entries.append(prev)
             continue
         try:
-            e = run_problem(path, results, args.workers, log)
+            e = run_problem(path, results, args.workers, log, pareto=not args.no_pareto)
+            if args.no_pareto and problem.name in old and "pareto_seconds" in old[problem.name]:
+                e["pareto_seconds"] = old[problem.name]["pareto_seconds"]
         except Exception as exc:  # keep going: one broken problem must not stop the others
             log(f"!! {path.name}: {type(exc).__name__}: {exc}")
             e = {"problem": problem.name, "file": f"problems/{path.name}", "command": choose_command(problem),

@@ -211,3 +211,17 @@ def test_dask_cluster_gives_the_process_pool_numbers(coarse_front, tmp_path):
     want = {float(r["epsilon"]): float(r["residual_velocity_std_rad_s"]) for r in rows}
     for r in drows:
         assert float(r["residual_velocity_std_rad_s"]) == pytest.approx(want[float(r["epsilon"])], rel=1e-9)
+
+
+def test_every_objective_overrides_a_limit_the_nlp_and_the_check_both_know():
+    # The ε level goes to the NLP envelope and to the verification limits by
+    # the same field name; a rename on either side would silently drop it.
+    import dataclasses
+
+    from balancecam.optimize.config import ConstraintsConfig
+    from balancecam.optimize.nlp import Envelope
+
+    env_fields = {f.name for f in dataclasses.fields(Envelope)}
+    lim_fields = {f.name for f in dataclasses.fields(ConstraintsConfig)}
+    for obj in pareto.OBJECTIVES.values():
+        assert obj.override in env_fields and obj.override in lim_fields, obj
