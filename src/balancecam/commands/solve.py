@@ -53,7 +53,13 @@ def solve_and_record(problem, *, progress=True, init=None, overrides=None):
     variables["moving_average_equivalent_points_at_10deg"] = window / 10.0
     record = design_record(problem, out.mechanism, out.evaluation, status="optimal", kind="nlp", solver=solver,
                            lower_bound=out.bound.lower_bound_velocity_std_rad_s, verification=out.verification,
-                           extra={"bound": bound, "variables": variables})
+                           extra={"bound": bound, "variables": variables, "scenarios": out.scenarios,
+                                  "robust": {"objective": problem.design.robust.objective,
+                                             "phase_tolerance_deg": problem.design.robust.phase_tolerance_deg,
+                                             "worst_residual_velocity_std_rad_s":
+                                                 max(r["residual_velocity_std_rad_s"] for r in out.scenarios),
+                                             "worst_residual_to_stock_ratio":
+                                                 max(r["residual_to_stock_ratio"] for r in out.scenarios)}})
     return out, record
 
 
@@ -80,6 +86,11 @@ def run(args) -> int:
           f"({m['residual_to_stock_ratio']:.3f} x stock), lower bound {m['lower_bound_velocity_std_rad_s']:.3g}, "
           f"friction {m['friction_loss_J_per_cycle']:.3f} J/cycle; NLP vs re-simulation "
           f"{100 * ver['relative_difference']:.2f} %")
+    if len(record["scenarios"]) > 1:
+        for r in record["scenarios"]:
+            print(f"  {r['name']:>10s} phase {r['phase_error_deg']:+5.1f}°: {r['stock_velocity_std_rad_s']:.3f} -> "
+                  f"{r['residual_velocity_std_rad_s']:.3f} rad/s ({r['residual_to_stock_ratio']:.3f} x)"
+                  + ("" if r["all_constraints_satisfied"] else f"  violated: {', '.join(r['violated'])}"))
     bad = [k for k, c in record["constraints"].items() if not c["satisfied"]]
     if bad:
         print(f"  constraints violated at the verification step: {', '.join(bad)}")

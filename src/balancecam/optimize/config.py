@@ -101,8 +101,31 @@ class SolverConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class ScenarioConfig:
+    """One operating point of the engine the cam must serve (issue 8)."""
+    name: str = param("", doc="Label in reports (default: the speed)")
+    speed_rpm: float = param(1500.0, unit="rpm", gt=0, doc="Mean crank speed of this operating point")
+    intake_pressure_Pa: float | None = param(None, unit="Pa", gt=0, doc="Intake manifold pressure (load); default: the engine's")
+    ignition_advance_deg: float | None = param(None, unit="deg", ge=-60, le=90, doc="Ignition advance; default: the engine's")
+    weight: float = param(1.0, unit="-", gt=0, doc="Weight in the weighted objective")
+
+
+@dataclasses.dataclass(frozen=True)
+class RobustConfig:
+    objective: str = param("weighted", choices=("weighted", "worst-case"), doc="Weighted mean of the scenarios' speed variances, or the worst one (epigraph)")
+    phase_tolerance_deg: float = param(0.0, unit="deg", ge=0, le=30, doc="Assembly phase tolerance ± of cam angle; the design must hold across it")
+    phase_points: int = param(3, unit="-", ge=1, doc="Phase errors sampled across the tolerance (odd: includes 0)")
+
+    def check(self, path):
+        if self.phase_tolerance_deg > 0 and self.phase_points % 2 == 0:
+            raise ProblemError(f"{path}.phase_points", f"must be odd so the nominal phase is included, got {self.phase_points}")
+
+
+@dataclasses.dataclass(frozen=True)
 class DesignConfig:
     lift: LiftConfig = section(LiftConfig, doc="Cam lift parametrisation.")
     variables: VariablesConfig = section(VariablesConfig, doc="Decision variables; each may be bounded or fixed.")
     constraints: ConstraintsConfig = section(ConstraintsConfig, doc="Constraint limits.")
     solver: SolverConfig = section(SolverConfig, doc="Numerical settings.")
+    robust: RobustConfig = section(RobustConfig, doc="Several operating points and assembly phase errors.")
+    scenarios: list[ScenarioConfig] = param((), doc="Operating points (none = the engine section's single point)")

@@ -186,6 +186,19 @@ class _Builder:
         self.cons.append(dict(name=name, expr=expr, n=n, lb=np.broadcast_to(lb, n).astype(float),
                               ub=np.broadcast_to(ub, n).astype(float), report=report))
 
+    def running_sum(self, name, terms, ref=1.0):
+        """Σ terms as a chain of running-sum variables; returns the total.
+
+        A sum over the whole grid written directly in a constraint row makes
+        that row dense, which defeats the Jacobian colouring (one colour per
+        column): 30 s instead of 2 s to generate the derivatives.
+        """
+        n = terms.shape[0]
+        cs = self.var(name, n, -np.inf, np.inf, 0.0, ref)
+        self.con(f"{name}_chain", ca.vertcat(cs[0] - terms[0], cs[1:] - cs[:-1] - terms[1:]) / ref, 0.0, 0.0,
+                 report=False)
+        return cs[n - 1]
+
     def vectors(self):
         x = ca.vertcat(*[v["sym"] for v in self.vars])
         g = ca.vertcat(*[c["expr"] for c in self.cons])
@@ -268,32 +281,38 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     # variables of their own tied by linear-in-coefficients rows. Both choices
     # keep the derivatives cheap and the Hessian sparse.
     nodes0 = np.asarray(init.get("lift_nodes", np.zeros(settings.nodes)), dtype=float)
-    F = LiftBasis(settings.nodes, th).analysis
+    F = LiftBasis(settings.nodes, th).analysis  # (the analysis matrix does not depend on the angles)
     c = B.var("lift_coefficients", settings.nodes, -np.inf, np.inf, F @ nodes0, 1e-3)
     x = {name: scalar(name) for name in SCALAR_VARIABLES}
     w_cam = x["smoothing_window_deg"] * (math.pi / 180.0) / g
     w0 = math.radians(init.get("smoothing_window_deg", variables["smoothing_window_deg"].value)) / g
-    lifts = {}
+    # The lift and its derivatives on the grid are variables of their own, tied
+    # to the coefficients by linear rows. A phase error is a whole number of grid
+    # steps of cam angle, so a phase-shifted lift is a rotation of the same
+    # variables: no further rows (keeps the Jacobian colouring cheap).
+    basis = LiftBasis(settings.nodes, th / g + env.phase_rad)
+    hc = basis.kernel(w_cam) * c
+    s_init = basis.evaluate(nodes0, w0)
+    s = B.var("lift_m", N, -np.inf, np.inf, s_init[0], 1e-3)
+    s_phi = B.var("lift_slope_m_per_rad", N, -np.inf, np.inf, s_init[1], 1e-2)
+    s_phi2 = B.var("lift_curvature_m_per_rad2", N, -np.inf, np.inf, s_init[2], 1e-1)
+    E = [ca.DM(basis.synthesis(k)) for k in range(3)]
+    B.con("lift_map", ca.vertcat((s - ca.mtimes(E[0], hc)) * 1e3, (s_phi - ca.mtimes(E[1], hc)) * 1e2,
+                                 (s_phi2 - ca.mtimes(E[2], hc)) * 1e1), 0.0, 0.0, report=False)
+    s_num = s_init[0]
+    cam_step = h / g
 
     def lift_on_grid(phase_offset):
-        """Lift variables at the grid's cam angles shifted by a phase error (one set per phase)."""
-        key = round(float(phase_offset), 12)
-        if key in lifts:
-            return lifts[key]
-        basis = LiftBasis(settings.nodes, th / g + env.phase_rad + phase_offset)
-        hc = basis.kernel(w_cam) * c
-        s_init = basis.evaluate(nodes0, w0)
-        tag = "" if not lifts else f"_{len(lifts)}"
-        s = B.var(f"lift_m{tag}", N, -np.inf, np.inf, s_init[0], 1e-3)
-        s1 = B.var(f"lift_slope_m_per_rad{tag}", N, -np.inf, np.inf, s_init[1], 1e-2)
-        s2 = B.var(f"lift_curvature_m_per_rad2{tag}", N, -np.inf, np.inf, s_init[2], 1e-1)
-        E = [ca.DM(basis.synthesis(k)) for k in range(3)]
-        B.con(f"lift_map{tag}", ca.vertcat((s - ca.mtimes(E[0], hc)) * 1e3, (s1 - ca.mtimes(E[1], hc)) * 1e2,
-                                          (s2 - ca.mtimes(E[2], hc)) * 1e1), 0.0, 0.0, report=False)
-        lifts[key] = (s, s1, s2, s_init[0])
-        return lifts[key]
+        """Lift at the grid's cam angles shifted by ``phase_offset`` (a multiple of the cam grid step)."""
+        m = int(round(phase_offset / cam_step))
+        if abs(m * cam_step - phase_offset) > 1e-9:
+            raise ValueError(f"phase error {math.degrees(phase_offset):g}° is not a multiple of the NLP's cam "
+                             f"grid step {math.degrees(cam_step):g}°")
+        if m == 0:
+            return s, s_phi, s_phi2
+        idx = ((np.arange(N) + m) % N).tolist()
+        return s[idx], s_phi[idx], s_phi2[idx]
 
-    s, s_phi, s_phi2, s_num = lift_on_grid(0.0)
     s_lo = B.var("lift_min_m", 1, settings.lift_lower_m, settings.lift_upper_m, min(s_num.min(), 0.0), 1e-3)
     s_hi = B.var("lift_max_m", 1, settings.lift_lower_m, settings.lift_upper_m, max(s_num.max(), 0.0), 1e-3)
     B.con("lift_range", ca.vertcat(s - s_lo, s_hi - s) * 1e3, report=False)
@@ -318,7 +337,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         tag = "" if j == 0 else f"_{j}"
         wbar = eng.omega_mean_rad_s
         I = eng.inertia_kg_m2 + env.added_inertia_kg_m2
-        sj, sj1, sj2, _ = lift_on_grid(sc.phase_offset_rad)
+        sj, sj1, sj2 = lift_on_grid(sc.phase_offset_rad)
         dw0 = (dw_init[j] if isinstance(dw_init, (list, tuple)) else dw_init) if dw_init is not None else None
         dw0 = np.zeros(N) if dw0 is None or len(dw0) != N else np.asarray(dw0, dtype=float)
         dw = B.var(f"omega_dev_rad_s{tag}", N, -0.5 * wbar, 0.5 * wbar, dw0, 1.0)
@@ -340,8 +359,11 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         kappa_j = guide_friction_factor(sj, env.guide_spacing_m, env.guide_overhang_m, env.mu_bushing, env.mu_guide)
         ineq(f"contact_force{tag}", (f["spring_N"] + f["inertia_N"]
                                      - env.min_contact_force_N * (1.0 - kappa_j * f["tan_psi"])) / 100.0, 1.0)
-        variances.append(ca.sum1(dw * dw) / N)
-        frictions.append(h * ca.sum1(Tm - Tc))
+        in_constraints = objective == "worst-case" and len(scenarios) > 1
+        variances.append(B.running_sum(f"variance_sum{tag}", dw * dw, 10.0) / N if in_constraints
+                         else ca.sum1(dw * dw) / N)
+        frictions.append(B.running_sum(f"friction_sum{tag}", (Tm - Tc) * h, 0.01)
+                         if math.isfinite(env.max_friction_loss_J) else h * ca.sum1(Tm - Tc))
         omegas.append(omega)
         torques.append((Tm, Tc, eng.T0 + eng.T1 * omega + eng.T2 * omega * omega))
 

@@ -22,7 +22,7 @@ from ..errors import UserError
 from .bound import BoundResult, convex_bound, spring_energy_capacity
 from .config import VARIABLES, DesignConfig
 from .lift import NodeLift, fit_nodes
-from .nlp import EngineTorque, Envelope, NLPResult, NLPSettings, Variable, solve as nlp_solve
+from .nlp import EngineTorque, Envelope, NLPResult, NLPSettings, Scenario, Variable, solve as nlp_solve
 
 
 @dataclasses.dataclass
@@ -36,12 +36,13 @@ class SolveOutcome:
     engine_nlp: EngineTorque
     variables: dict
     settings: NLPSettings
+    scenarios: list = dataclasses.field(default_factory=list)   # per operating point × phase: dicts
 
     @property
     def verification(self) -> dict | None:
         if self.evaluation is None:
             return None
-        nlp_std = math.sqrt(max(self.nlp.out["var"], 0.0))
+        nlp_std = math.sqrt(max(self.nlp.out["var_0"], 0.0))
         ver = self.evaluation.metrics["residual_velocity_std_rad_s"]
         return {"nlp_velocity_std_rad_s": nlp_std, "verification_velocity_std_rad_s": ver,
                 "nlp_grid_step_deg": 360.0 * self.cycle.gear_ratio / self.engine_nlp.theta_rad.size,
@@ -167,6 +168,53 @@ def warm_start(bound: BoundResult, engine: EngineTorque, env: Envelope, variable
     return {"lift_nodes": nodes, "omega_dev_rad_s": dw - dw.mean()}
 
 
+def operating_points(problem, step_deg: float) -> list[tuple[str, float, object]]:
+    """The engine at each ``[[design.scenarios]]`` point (or the engine section's own point).
+
+    Returns
+    -------
+    list of (name, weight, EngineCycle)
+        Engine cycles on the verification grid ``step_deg``.
+    """
+    eng = dataclasses.replace(problem.engine, crank_step_deg=step_deg)
+    scenarios = problem.design.scenarios if problem.design is not None else ()
+    if not scenarios:
+        return [(f"{eng.speed_rpm:g} rpm", 1.0, run_engine(eng, base_dir=problem.base_dir))]
+    out = []
+    for i, sc in enumerate(scenarios):
+        if eng.source == "csv" and abs(sc.speed_rpm - eng.speed_rpm) > 1e-9:
+            raise UserError(f"design.scenarios[{i}].speed_rpm: a measured torque (engine.source = \"csv\") is only "
+                            f"known at engine.speed_rpm = {eng.speed_rpm:g} rpm, got {sc.speed_rpm:g}")
+        cfg = dataclasses.replace(eng, speed_rpm=sc.speed_rpm)
+        if sc.intake_pressure_Pa is not None:
+            cfg = dataclasses.replace(cfg, gas_exchange=dataclasses.replace(cfg.gas_exchange,
+                                                                            intake_pressure_Pa=sc.intake_pressure_Pa))
+        if sc.ignition_advance_deg is not None:
+            cfg = dataclasses.replace(cfg, combustion=dataclasses.replace(cfg.combustion,
+                                                                          ignition_advance_deg=sc.ignition_advance_deg))
+        out.append((sc.name or f"{sc.speed_rpm:g} rpm", sc.weight, run_engine(cfg, base_dir=problem.base_dir)))
+    return out
+
+
+def phase_errors(problem, gear_ratio: float) -> np.ndarray:
+    """Cam phase errors sampled across the assembly tolerance [rad].
+
+    Each is a whole number of the NLP's cam-angle grid steps (grid_step_deg /
+    gear_ratio), so the NLP sees the phase-shifted cam exactly.
+    """
+    rb = problem.design.robust
+    if rb.phase_tolerance_deg <= 0 or rb.phase_points == 1:
+        return np.zeros(1)
+    deg = np.linspace(-rb.phase_tolerance_deg, rb.phase_tolerance_deg, rb.phase_points)
+    step = problem.design.solver.grid_step_deg / gear_ratio
+    bad = [d for d in deg if abs(d / step - round(d / step)) > 1e-9]
+    if bad:
+        raise UserError(f"design.robust.phase_tolerance_deg: phase errors {', '.join(f'{d:g}' for d in bad)}° "
+                        f"are not multiples of the NLP's cam step {step:g}° (design.solver.grid_step_deg / gear ratio); "
+                        f"choose phase_points or grid_step_deg so they are")
+    return np.radians(deg)
+
+
 def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                   overrides: dict | None = None) -> SolveOutcome:
     """Design the optimal mechanism for ``problem`` (needs ``[mechanism]`` and ``[design]``).
@@ -177,17 +225,25 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
     progress : bool
         Print solver iterations to stderr.
     init : dict, optional
-        Start values (a previous :class:`NLPResult` ``x``), e.g. along a sweep.
+        Start values (``lift_nodes``, scalar variables by name, ``omega_dev_rad_s``), e.g. along a sweep.
     overrides : dict, optional
-        ``{"max_friction_loss_J": ε}`` and similar constraint overrides (Pareto sweeps).
+        ``{"max_friction_loss_J": ε}`` and similar envelope overrides (Pareto sweeps).
+
+    Notes
+    -----
+    With ``[[design.scenarios]]`` and/or ``design.robust.phase_tolerance_deg``
+    one cam and spring are designed for every operating point × phase error;
+    ``evaluation`` is the first point at nominal phase and ``scenarios`` lists
+    the checking simulation of each.
     """
     if problem.mechanism is None or problem.design is None:
         raise UserError("solve needs [mechanism] and [design] sections in the problem file")
     log = (lambda msg: print(msg, file=sys.stderr, flush=True)) if progress else (lambda msg: None)
     design = problem.design
-    # one engine run at the verification step; the NLP samples it on its coarser grid
-    cycle = run_engine(dataclasses.replace(problem.engine, crank_step_deg=design.solver.verify_step_deg),
-                       base_dir=problem.base_dir)
+    # one engine run per operating point at the verification step; the NLP samples it on its coarser grid
+    points = operating_points(problem, design.solver.verify_step_deg)
+    cycle = points[0][2]
+    phases = phase_errors(problem, cycle.gear_ratio)
     eng = nlp_engine(cycle, design.solver.grid_step_deg)
     env = envelope(problem, cycle.gear_ratio)
     if overrides:
@@ -197,24 +253,50 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                            max_iter=design.solver.max_iter, tol=design.solver.tol,
                            friction_weight_rad_s_per_J=design.solver.friction_weight_rad_s_per_J,
                            print_level=design.solver.print_level, progress=progress)
-    I = eng.inertia_kg_m2 + env.added_inertia_kg_m2
-    stock = periodic_speed(eng.theta_rad, lambda t, w: eng.torque(w), I, eng.omega_mean_rad_s)
-    omega_max = float(stock.omega_rad_s.max())
-    log(f"[{problem.name}] convex bound (cvxpy/Clarabel) ...")
-    bnd = bound_for(eng, env, variables, settings, omega_max)
+    scen, bounds = [], []
+    log(f"[{problem.name}] convex bound (cvxpy/Clarabel) for {len(points)} operating point(s) ...")
+    for name, weight, cyc in points:
+        e = nlp_engine(cyc, design.solver.grid_step_deg)
+        I = e.inertia_kg_m2 + env.added_inertia_kg_m2
+        stock = periodic_speed(e.theta_rad, lambda t, w, e=e: e.torque(w), I, e.omega_mean_rad_s)
+        bounds.append(bound_for(e, env, variables, settings, float(stock.omega_rad_s.max())))
+        for ph in phases:
+            scen.append(Scenario(e, weight / len(phases), float(ph), f"{name}, phase {math.degrees(ph):+g}°"))
+    bnd = bounds[0]
     log(f"[{problem.name}] lower bound on residual speed std: {bnd.lower_bound_velocity_std_rad_s:.4g} rad/s "
         f"({bnd.status}, spring capacity {bnd.energy_capacity_J:.1f} J)")
     start = init or warm_start(bnd, eng, env, variables, settings)
-    log(f"[{problem.name}] NLP: {eng.theta_rad.size} crank points, {settings.nodes} lift nodes (IPOPT) ...")
-    res = nlp_solve(eng, backed_off(env, design.solver.constraint_backoff), variables, settings, init=start,
-                    label=problem.name)
+    log(f"[{problem.name}] NLP: {len(scen)} scenario(s) x {eng.theta_rad.size} crank points, "
+        f"{settings.nodes} lift nodes (IPOPT) ...")
+    res = nlp_solve(scen, backed_off(env, design.solver.constraint_backoff), variables, settings, init=start,
+                    label=problem.name, objective=design.robust.objective)
     log(f"[{problem.name}] IPOPT: {res.solver_status} after {res.iterations} iterations, {res.seconds:.1f} s")
     mech = ev = None
+    records = []
     if res.status == "optimal":
         mech = mechanism_from_result(problem, res, cycle.gear_ratio)
+        limits = dataclasses.replace(problem.design.constraints, **(overrides or {}))
         log(f"[{problem.name}] verifying at {math.degrees(cycle.step_rad):g}° ...")
-        ev = evaluate(cycle, mech, dataclasses.replace(problem.design.constraints, **(overrides or {})))
-    return SolveOutcome(res.status, res, bnd, mech, ev, cycle, eng, variables, settings)
+        k = 0
+        for (name, weight, cyc), b in zip(points, bounds):
+            for ph in phases:
+                evj = evaluate(cyc, dataclasses.replace(mech, phase_rad=mech.phase_rad + float(ph)), limits)
+                if ev is None:
+                    ev = evj
+                m = evj.metrics
+                records.append({"name": name, "speed_rpm": cyc.speed_rpm, "phase_error_deg": math.degrees(ph),
+                                "weight": weight / len(phases),
+                                "stock_velocity_std_rad_s": m["stock_velocity_std_rad_s"],
+                                "residual_velocity_std_rad_s": m["residual_velocity_std_rad_s"],
+                                "residual_to_stock_ratio": m["residual_velocity_std_rad_s"] / m["stock_velocity_std_rad_s"],
+                                "nlp_velocity_std_rad_s": math.sqrt(max(res.out[f"var_{k}"], 0.0)),
+                                "friction_loss_J_per_cycle": m["friction_loss_J_per_cycle"],
+                                "lower_bound_velocity_std_rad_s": b.lower_bound_velocity_std_rad_s,
+                                "min_contact_force_N": evj.constraints["min_contact_force_N"]["value"],
+                                "all_constraints_satisfied": all(c["satisfied"] for c in evj.constraints.values()),
+                                "violated": [n for n, c in evj.constraints.items() if not c["satisfied"]]})
+                k += 1
+    return SolveOutcome(res.status, res, bnd, mech, ev, cycle, eng, variables, settings, records)
 
 
 def mechanism_from_result(problem, res: NLPResult, gear_ratio: float) -> Mechanism:
