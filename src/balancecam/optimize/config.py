@@ -57,7 +57,7 @@ VariablesConfig = dataclasses.make_dataclass(
 
 @dataclasses.dataclass(frozen=True)
 class LiftConfig:
-    nodes: int = param(72, unit="-", ge=8, doc="Lift nodes over one cam revolution (trigonometric interpolation)")
+    nodes: int = param(96, unit="-", ge=8, doc="Lift nodes over one cam revolution (trigonometric interpolation); 96 is within 0.4 % of 144 on the GX120")
     lower_m: float = param(-0.012, unit="m", doc="Lowest lift allowed (below the base pitch radius)")
     upper_m: float = param(0.025, unit="m", doc="Highest lift allowed")
 
@@ -122,6 +122,15 @@ class RobustConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class DiscreteConfig:
+    """Buyable springs: wire from a list of available sizes, active coils in steps (issue 8)."""
+    enabled: bool = param(True, doc="After the continuous NLP, search the neighbouring buyable springs and export the best one")
+    wire_sizes_m: list[float] = param((), unit="m", gt=0, doc="Available wire diameters (empty = the shipped metric series, balancecam.optimize.discrete.WIRE_SIZES_M)")
+    coil_step: float = param(0.25, unit="-", gt=0, doc="Active coils in multiples of this (quarter coils)")
+    neighbours: int = param(2, unit="-", ge=1, doc="Listed wire sizes tried on each side of the continuous optimum")
+
+
+@dataclasses.dataclass(frozen=True)
 class DesignConfig:
     lift: LiftConfig = section(LiftConfig, doc="Cam lift parametrisation.")
     variables: VariablesConfig = section(VariablesConfig, doc="Decision variables; each may be bounded or fixed.")
@@ -129,3 +138,4 @@ class DesignConfig:
     solver: SolverConfig = section(SolverConfig, doc="Numerical settings.")
     robust: RobustConfig = section(RobustConfig, doc="Several operating points and assembly phase errors.")
     scenarios: list[ScenarioConfig] = param((), doc="Operating points (none = the engine section's single point)")
+    discrete: DiscreteConfig = section(DiscreteConfig, doc="Discrete, buyable springs (wire sizes and coil steps).")
