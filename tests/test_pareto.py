@@ -135,7 +135,7 @@ def coarse_problem(tmp_path: Path, name="coarse") -> Path:
     """
     text = (PROBLEMS / "gx120_optimal.toml").read_text()
     subs = [(r'name = "gx120_optimal"', f'name = "{name}"'), (r"crank_step_deg = 0\.5", "crank_step_deg = 1.0"),
-            (r"nodes = 72", "nodes = 36"), (r"grid_step_deg = 2\.0", "grid_step_deg = 4.0"),
+            (r"nodes = \d+", "nodes = 36"), (r"grid_step_deg = 2\.0", "grid_step_deg = 4.0"),
             (r"verify_step_deg = 0\.5", "verify_step_deg = 1.0\nconstraint_backoff = 0.01")]
     for pat, rep in subs:
         text, n = re.subn(pat, rep, text, count=1)
