@@ -141,32 +141,24 @@ def plot_design(out: Path, problem, mech, ev) -> list[str]:
         pass
     deg = np.degrees(ev.theta_rad)
     m = ev.metrics
-    fig, ax = plt.subplots(figsize=(8, 4))
-    ax.plot(deg, ev.omega_stock_rad_s, color="0.4", label=f"stock (std {m['stock_velocity_std_rad_s']:.2f} rad/s)")
-    ax.plot(deg, ev.omega_balanced_rad_s, color="C3",
-            label=f"with mechanism (std {m['residual_velocity_std_rad_s']:.2f} rad/s)")
-    ax.set_xlabel("crank angle [deg]")
-    ax.set_ylabel("crank speed [rad/s]")
-    ax.set_xlim(0, deg[-1] + deg[1])
-    ax.grid(alpha=0.3)
-    ax.legend()
-    ax.set_title(f"{problem.name}: crank speed over one cycle")
-    fig.tight_layout()
-    fig.savefig(out / "speed.png", dpi=120)
-    plt.close(fig)
-    files.append("speed.png")
-    fig, ax = plt.subplots(figsize=(8, 4))
-    ax.plot(deg, ev.engine_torque_Nm, color="0.4", label="engine")
-    ax.plot(deg, ev.mechanism_torque_Nm, color="C0", label="mechanism (loads the crank)")
-    ax.plot(deg, ev.engine_torque_Nm - ev.mechanism_torque_Nm, color="C3", label="engine − mechanism")
-    ax.set_xlabel("crank angle [deg]")
-    ax.set_ylabel("torque [N m]")
-    ax.set_xlim(0, deg[-1] + deg[1])
-    ax.grid(alpha=0.3)
-    ax.legend()
-    ax.set_title(f"{problem.name}: torques")
-    fig.tight_layout()
-    fig.savefig(out / "torque.png", dpi=120)
-    plt.close(fig)
-    files.append("torque.png")
+    speed = [(ev.omega_stock_rad_s, "0.4", f"stock (std {m['stock_velocity_std_rad_s']:.2f} rad/s)"),
+             (ev.omega_balanced_rad_s, "C3", f"with mechanism (std {m['residual_velocity_std_rad_s']:.2f} rad/s)")]
+    torque = [(ev.engine_torque_Nm, "0.4", "engine"),
+              (ev.mechanism_torque_Nm, "C0", "mechanism (loads the crank)"),
+              (ev.engine_torque_Nm - ev.mechanism_torque_Nm, "C3", "engine − mechanism")]
+    for name, curves, ylabel, title in (("speed.png", speed, "crank speed [rad/s]", "crank speed over one cycle"),
+                                        ("torque.png", torque, "torque [N m]", "torques")):
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for y, color, label in curves:
+            ax.plot(deg, y, color=color, label=label)
+        ax.set_xlabel("crank angle [deg]")
+        ax.set_ylabel(ylabel)
+        ax.set_xlim(0, deg[-1] + deg[1])
+        ax.grid(alpha=0.3)
+        ax.legend()
+        ax.set_title(f"{problem.name}: {title}")
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=120)
+        plt.close(fig)
+        files.append(name)
     return files
