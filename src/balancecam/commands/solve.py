@@ -20,15 +20,23 @@ def register(subparsers):
     p.add_argument("problem", help="problem file (TOML) with [engine], [mechanism] and [design]")
     p.add_argument("--out", help="output folder (default results/<problem name>/)")
     p.add_argument("--quiet", action="store_true", help="no solver progress")
+    p.add_argument("--continuous", action="store_true",
+                   help="export the continuous optimum (no search for a buyable wire size and coil count)")
     p.set_defaults(func=run)
 
 
 def solve_and_record(problem, *, progress=True, init=None, overrides=None):
     """Run the pipeline and build the design record (shared with ``pareto``)."""
     from ..optimize.solve import solve_problem
-    from ..record import design_record
 
     out = solve_problem(problem, progress=progress, init=init, overrides=overrides)
+    return out, record_of(problem, out)
+
+
+def record_of(problem, out):
+    """The design.json dict of a solved :class:`~balancecam.optimize.solve.SolveOutcome`."""
+    from ..record import design_record
+
     res = out.nlp
     solver = {"name": "ipopt (casadi)", "status": res.solver_status, "iterations": res.iterations,
               "seconds": res.seconds, "objective": res.objective,
@@ -43,7 +51,7 @@ def solve_and_record(problem, *, progress=True, init=None, overrides=None):
                   "message": ("the constraints cannot all hold: the slack-relaxed problem needs the slack listed "
                               "under 'conflicts' (scaled constraint units) on each group"
                               if out.status == "infeasible" else f"IPOPT did not converge: {res.solver_status}")}
-        return out, record
+        return record
     x = res.x
     window = float(x["smoothing_window_deg"][0])
     variables = {name: float(x[name][0]) for name in ("smoothing_window_deg", "wire_diameter_m", "mean_diameter_m",
@@ -51,6 +59,8 @@ def solve_and_record(problem, *, progress=True, init=None, overrides=None):
     variables["rate_N_per_m"] = float(res.out["k"])
     variables["lift_nodes_m"] = [float(v) for v in out.mechanism.lift.node_values]
     variables["moving_average_equivalent_points_at_10deg"] = window / 10.0
+    # the nominal cam phase (the evaluation shown may be at a phase error of the robust set)
+    variables["cam_phase_deg"] = math.degrees(out.mechanism.phase_rad)
     record = design_record(problem, out.mechanism, out.evaluation, status="optimal", kind="nlp", solver=solver,
                            lower_bound=out.bound.lower_bound_velocity_std_rad_s, verification=out.verification,
                            extra={"bound": bound, "variables": variables, "scenarios": out.scenarios,
@@ -60,7 +70,7 @@ def solve_and_record(problem, *, progress=True, init=None, overrides=None):
                                                  max(r["residual_velocity_std_rad_s"] for r in out.scenarios),
                                              "worst_residual_to_stock_ratio":
                                                  max(r["residual_to_stock_ratio"] for r in out.scenarios)}})
-    return out, record
+    return record
 
 
 def run(args) -> int:
@@ -70,11 +80,23 @@ def run(args) -> int:
     problem = load_problem(args.problem)
     outcome, record = solve_and_record(problem, progress=not args.quiet)
     out = Path(args.out) if args.out else Path("results") / problem.name
+    search = None
+    if outcome.status == "optimal" and problem.design.discrete.enabled and not args.continuous:
+        outcome, record, search = discrete_design(problem, outcome, record, progress=not args.quiet)
     with result_dir(out) as tmp:
         if outcome.status == "optimal":
-            write_design(tmp, problem, outcome.mechanism, outcome.evaluation, record)
+            write_design(tmp, search.problem if search and search.problem else problem, outcome.mechanism,
+                         outcome.evaluation, record)
         else:
             write_json(tmp / "design.json", record)
+        if search is not None:
+            write_discrete_csv(tmp / "discrete.csv", search.candidates)
+    if search is not None and search.best is None:
+        print(f"{problem.name}: no buyable spring near the continuous optimum meets every constraint; wrote the "
+              f"continuous design with the candidates in discrete.csv (balancecam solve --continuous skips the "
+              f"search)", file=sys.stderr)
+        print(f"wrote {out}/")
+        return 1
     if outcome.status != "optimal":
         print(f"{problem.name}: {outcome.status} ({record['solver']['status']})", file=sys.stderr)
         for name, slack in (record.get("conflicts") or {}).items():
@@ -91,8 +113,57 @@ def run(args) -> int:
             print(f"  {r['name']:>10s} phase {r['phase_error_deg']:+5.1f}°: {r['stock_velocity_std_rad_s']:.3f} -> "
                   f"{r['residual_velocity_std_rad_s']:.3f} rad/s ({r['residual_to_stock_ratio']:.3f} x)"
                   + ("" if r["all_constraints_satisfied"] else f"  violated: {', '.join(r['violated'])}"))
+    if search is not None:
+        b, c = search.best_row, search.continuous
+        print(f"  buyable spring: wire {1e3 * b['wire_diameter_m']:.2f} mm, {b['active_coils']:g} active coils "
+              f"(continuous {1e3 * c['wire_diameter_m']:.3f} mm, {c['active_coils']:.3f}): {c['merit']} residual "
+              f"{b['merit_rad_s']:.4g} vs {c['merit_rad_s']:.4g} rad/s, loss {100 * b['merit_loss']:+.2f} %")
     bad = [k for k, c in record["constraints"].items() if not c["satisfied"]]
     if bad:
         print(f"  constraints violated at the verification step: {', '.join(bad)}")
     print(f"wrote {out}/")
     return 0
+
+
+def discrete_design(problem, outcome, record, *, progress=True, workers=2):
+    """The best buyable spring around a continuous optimum, as (outcome, record, search).
+
+    The chosen candidate's record carries the continuous optimum's figures
+    under ``continuous`` and the candidate table under ``discrete_search``;
+    when no candidate is feasible the continuous outcome and record are kept
+    (with the table) and ``search.best`` is None.
+    """
+    from ..optimize.discrete import discrete_search
+
+    search = discrete_search(problem, outcome, workers=workers, progress=progress)
+    cfg = problem.design.discrete
+    summary = {**search.summary(), "coil_step": cfg.coil_step, "neighbours": cfg.neighbours,
+               "wire_sizes": "problem" if cfg.wire_sizes_m else "shipped (balancecam.optimize.discrete.WIRE_SIZES_M)"}
+    continuous = {k: record[k] for k in ("metrics", "spring", "variables", "robust", "scenarios", "solver",
+                                         "all_constraints_satisfied") if k in record}
+    if search.best is None:
+        record["discrete_search"] = summary
+        return outcome, record, search
+    best = search.best_outcome
+    rec = record_of(search.problem, best)
+    rec["kind"] = "nlp-discrete"
+    rec["continuous"] = continuous
+    rec["discrete_search"] = summary
+    return best, rec, search
+
+
+DISCRETE_COLUMNS = ("wire_diameter_m", "active_coils", "status", "feasible", "chosen", "merit_rad_s", "merit_loss",
+                    "objective", "objective_loss", "worst_residual_to_stock_ratio", "mean_diameter_m",
+                    "free_length_m", "preload_N", "rate_N_per_m", "spring_mass_kg", "seconds", "violated")
+
+
+def write_discrete_csv(path, rows):
+    """The candidate table (one row per buyable spring tried)."""
+    import csv
+
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(DISCRETE_COLUMNS)
+        for r in rows:
+            w.writerow([" ".join(r[c]) if c == "violated" else ("" if r[c] is None else
+                        (f"{r[c]:.10g}" if isinstance(r[c], float) else r[c])) for c in DISCRETE_COLUMNS])
