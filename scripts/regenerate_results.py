@@ -120,15 +120,14 @@ def headline(results: Path, name: str) -> dict:
 
 
 def thesis_column(name: str, command: str) -> str:
+    """The thesis' figures for a GX120 row (speed std, rad/s), short; details in the README's thesis section."""
     if not name.startswith("gx120"):
         return "—"
     t = THESIS
     if command == "simulate":
-        return (f"stock {t['stock_no_mechanism_velocity_std_rad_s']} rad/s measured; simulated speed "
-                f"{t['simulated_omega_range_rad_s'][0]:.0f}–{t['simulated_omega_range_rad_s'][1]:.0f} rad/s")
-    return (f"stock {t['stock_velocity_std_rad_s']} rad/s (with mechanism inertia); with the mechanism "
-            f"{t['experimental_with_mechanism_velocity_std_rad_s']} measured / "
-            f"{t['simulated_with_mechanism_velocity_std_rad_s']} simulated rad/s; spring {t['spring']}")
+        return f"stock {t['stock_no_mechanism_velocity_std_rad_s']} (exp.)"
+    return (f"stock {t['stock_velocity_std_rad_s']} → {t['experimental_with_mechanism_velocity_std_rad_s']} (exp.) / "
+            f"{t['simulated_with_mechanism_velocity_std_rad_s']} (sim.)")
 
 
 def write_readme(results: Path, entries: list[dict]) -> None:
@@ -140,12 +139,22 @@ def write_readme(results: Path, entries: list[dict]) -> None:
              "`[design]` → `balancecam design-seed`, otherwise `balancecam simulate`; each into "
              "`results/<problem name>/`. Design folders hold design.json, profile.csv, velocity.csv, cam.dxf, "
              "cam.svg, spring.txt, plots and report.md / report.html (`balancecam report DIR` rewrites them). "
-             "Regenerate whenever the outputs change.", "",
+             "Regenerate whenever the outputs change; new problem files are picked up by the same rules. "
+             "The slow acceptance check of the 15-point front (monotone, all feasible, thesis design on or above it) "
+             "with serial and parallel wall-clock times is `python benchmarks/pareto_front.py`; see docs/pareto.md.",
+             "",
              "Speed std is the crank-speed standard deviation over one cycle in periodic steady state at the "
              "verification step; \"stock\" includes the mechanism's added inertia without cam action (the "
              "thesis' §4.5.1 baseline) for design problems, the bare engine for `simulate`.", "",
+             "Thesis (GX120 at 1500 rpm, its §4.5–4.6): stock engine "
+             f"{THESIS['stock_no_mechanism_velocity_std_rad_s']} rad/s measured, "
+             f"{THESIS['stock_velocity_std_rad_s']} rad/s with the mechanism's inertia; with its mechanism "
+             f"{THESIS['experimental_with_mechanism_velocity_std_rad_s']} rad/s measured and "
+             f"{THESIS['simulated_with_mechanism_velocity_std_rad_s']} rad/s simulated; its simulated idle speed "
+             f"{THESIS['simulated_omega_range_rad_s'][0]:.0f}–{THESIS['simulated_omega_range_rad_s'][1]:.0f} rad/s. "
+             f"Its mechanism: spring {THESIS['spring']}; cam {THESIS['cam']} (gx120_seed_design rebuilds it).", "",
              "| problem | command | stock speed std [rad/s] | residual speed std [rad/s] | friction [J/cycle] | "
-             "spring | cam | thesis | time [s] |",
+             "spring | cam | thesis speed std [rad/s] | time [s] |",
              "|---|---|---|---|---|---|---|---|---|"]
     for e in entries:
         h = headline(results, e["folder"])
@@ -157,7 +166,8 @@ def write_readme(results: Path, entries: list[dict]) -> None:
             extra = f" **{status}**: {h.get('note') or ''}"
         lines.append(f"| [{e['problem']}]({e['folder']}/) | {e['command']} | {_f(h.get('stock'))} | "
                      f"{_f(h.get('residual'))}{extra} | {_f(h.get('friction'))} | {h.get('spring', h.get('note', ''))} | "
-                     f"{h.get('cam', '')} | {thesis_column(e['problem'], e['command'])} | {_f(e.get('seconds'), 3)} |")
+                     f"{h.get('cam', '')} | {thesis_column(e['problem'], e['command'])} | "
+                     f"{'n/a' if e.get('seconds') is None else format(e['seconds'], '.0f')} |")
     for e in entries:
         if not e.get("pareto_folder"):
             continue
