@@ -292,7 +292,7 @@ def plot_residual_vs_speed(path, result: DesignEvaluation, limit_ratio: float | 
             ax.fill_between(speeds, lo, hi, color=f"C{i}", alpha=0.2, lw=0)
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("crank speed std [rad/s]")
-    ax.set_ylim(bottom=0)
+    ax.set_yscale("log")   # stock ~4 rad/s and optimised designs ~0.2 rad/s on one chart
     title = "residual speed fluctuation"
     if len(result.phase_errors_deg) > 1:
         title += f" (bands: cam phase {result.phase_errors_deg.min():+g}…{result.phase_errors_deg.max():+g}°)"
