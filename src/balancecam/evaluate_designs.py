@@ -102,21 +102,11 @@ def design_lift(folder, record: dict, gear_ratio: float):
 
 
 def nominal_phase_deg(record: dict) -> float:
-    """The design's nominal cam phase [deg].
-
-    ``variables.cam_phase_deg`` when recorded; otherwise ``cam.phase_deg``,
-    corrected for the phase error of the evaluation it came from (robust solve
-    records before ``cam_phase_deg`` was written show the first scenario,
-    which may sit at a phase error).
-    """
+    """The design's nominal cam phase [deg]: ``variables.cam_phase_deg`` (solve), else ``cam.phase_deg``."""
     var = record.get("variables") or {}
     if "cam_phase_deg" in var:
         return float(var["cam_phase_deg"])
-    phase = float(record["cam"].get("phase_deg", 0.0))
-    scen = record.get("scenarios") or []
-    if scen:
-        phase -= float(scen[0].get("phase_error_deg", 0.0))
-    return phase
+    return float(record["cam"].get("phase_deg", 0.0))
 
 
 def mechanism_from_design(folder, problem, gear_ratio: float):

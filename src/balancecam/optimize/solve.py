@@ -281,7 +281,7 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
         for (name, weight, cyc), b in zip(points, bounds):
             for ph in phases:
                 evj = evaluate(cyc, dataclasses.replace(mech, phase_rad=mech.phase_rad + float(ph)), limits)
-                if ev is None:
+                if ev is None and abs(ph) < 1e-12:  # the first operating point at nominal phase
                     ev = evj
                 m = evj.metrics
                 records.append({"name": name, "speed_rpm": cyc.speed_rpm, "phase_error_deg": math.degrees(ph),
