@@ -105,7 +105,7 @@ def headline(results: Path, name: str) -> dict:
                 "residual": m["residual_velocity_std_rad_s"], "friction": m["friction_loss_J_per_cycle"],
                 "spring": (f"d {s['wire_diameter_m'] * 1e3:.2f} mm, D {s['mean_diameter_m'] * 1e3:.1f} mm, "
                            f"{s['active_coils']:.2f} active coils, {s['rate_N_per_m'] * 1e-3:.1f} kN/m, "
-                           f"preload {s['preload_N']:.0f} N, {s['mass_kg'] * 1e3:.0f} g"),
+                           f"force at zero lift {s['preload_N']:.0f} N, {s['mass_kg'] * 1e3:.0f} g"),
                 "cam": (f"R0 {c['base_radius_m'] * 1e3:.1f} mm, outer {c['outer_radius_m'] * 1e3:.1f} mm, "
                         f"lift {c['min_lift_m'] * 1e3:.1f}…{c['max_lift_m'] * 1e3:.1f} mm, "
                         f"max |ψ| {c['max_pressure_angle_deg']:.1f}°"),
