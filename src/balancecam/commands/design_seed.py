@@ -24,6 +24,7 @@ def register(subparsers):
 def run(args) -> int:
     from ..problem import load_problem
     from ..record import design_record, write_design
+    from ..report import write_report
     from ..seed import construction_record, seed_design
 
     problem = load_problem(args.problem)
@@ -40,6 +41,7 @@ def run(args) -> int:
                     for k in ("preload_N", "residual_velocity_std_rad_s", "residual_velocity_amplitude_rad_s",
                               "friction_loss_J_per_cycle", "min_contact_force_N")}
             write_csv(tmp / "preload_study.csv", cols)
+        write_report(tmp)
     m = record["metrics"]
     bad = [k for k, c in record["constraints"].items() if not c["satisfied"]]
     print(f"{problem.name}: speed std {m['stock_velocity_std_rad_s']:.3f} -> {m['residual_velocity_std_rad_s']:.3f} rad/s, "

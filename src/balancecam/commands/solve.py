@@ -76,6 +76,7 @@ def record_of(problem, out):
 def run(args) -> int:
     from ..problem import load_problem
     from ..record import write_design
+    from ..report import write_report
 
     problem = load_problem(args.problem)
     outcome, record = solve_and_record(problem, progress=not args.quiet)
@@ -91,6 +92,7 @@ def run(args) -> int:
             write_json(tmp / "design.json", record)
         if search is not None:
             write_discrete_csv(tmp / "discrete.csv", search.candidates)
+        write_report(tmp)
     if search is not None and search.best is None:
         print(f"{problem.name}: no buyable spring near the continuous optimum meets every constraint; wrote the "
               f"continuous design with the candidates in discrete.csv (balancecam solve --continuous skips the "
