@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from balancecam.optimize.discrete import WIRE_SIZES_M, coil_options, fixed_problem, merit, neighbour_sizes
+from _coarse import coarse_optimal_text  # noqa: E402  (tests/_coarse.py)
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 SIZES = [0.0056, 0.0060, 0.0063]   # the list the coarse problem below allows (6.5 mm left out on purpose)
@@ -56,11 +57,7 @@ def coarse_problem_file(folder: Path) -> Path:
 
     Na ≤ 14.1 so the continuous optimum (which wants more coils) sits off the quarter-coil grid.
     """
-    text = (PROBLEMS / "gx120_optimal.toml").read_text()
-    for key, value in (("crank_step_deg", "1.0"), ("grid_step_deg", "4.0"), ("verify_step_deg", "1.0"),
-                       ("nodes", "36")):
-        text, n = re.subn(rf"^{key} = [0-9.]+", f"{key} = {value}", text, flags=re.M)
-        assert n == 1, key
+    text = coarse_optimal_text()
     text, n = re.subn(r"(\[design\.variables\.active_coils\][^\[]*?)^upper = [0-9.]+", r"\1upper = 14.1", text,
                       flags=re.M | re.S)
     assert n == 1

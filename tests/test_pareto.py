@@ -19,6 +19,7 @@ from balancecam.cli import main as balancecam
 from balancecam.errors import UserError
 from balancecam.optimize import pareto
 from balancecam.problem import load_problem
+from _coarse import coarse_optimal_text  # noqa: E402  (tests/_coarse.py)
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 
@@ -133,10 +134,9 @@ def coarse_problem(tmp_path: Path, name="coarse") -> Path:
     designs feasible at the 1° check (the pressure angle peaks between grid
     points); the physics is unchanged.
     """
-    text = (PROBLEMS / "gx120_optimal.toml").read_text()
-    subs = [(r'name = "gx120_optimal"', f'name = "{name}"'), (r"crank_step_deg = 0\.5", "crank_step_deg = 1.0"),
-            (r"nodes = \d+", "nodes = 36"), (r"grid_step_deg = 2\.0", "grid_step_deg = 4.0"),
-            (r"verify_step_deg = 0\.5", "verify_step_deg = 1.0\nconstraint_backoff = 0.01")]
+    text = coarse_optimal_text()
+    subs = [(r'name = "gx120_optimal"', f'name = "{name}"'),
+            (r"verify_step_deg = 1\.0", "verify_step_deg = 1.0\nconstraint_backoff = 0.01")]
     for pat, rep in subs:
         text, n = re.subn(pat, rep, text, count=1)
         assert n == 1, pat

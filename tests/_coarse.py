@@ -1,0 +1,21 @@
+"""The coarse copy of problems/gx120_optimal.toml shared by the slower end-to-end tests.
+
+4° NLP grid, 1° engine and verification step, 36 lift nodes: the same physics
+about 4× faster than the shipped problem.
+"""
+
+import re
+from pathlib import Path
+
+PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
+COARSE = (("crank_step_deg", "1.0"), ("grid_step_deg", "4.0"), ("verify_step_deg", "1.0"), ("nodes", "36"))
+
+
+def coarse_optimal_text() -> str:
+    """gx120_optimal.toml's text with the coarse settings substituted (each key exactly once)."""
+    text = (PROBLEMS / "gx120_optimal.toml").read_text()
+    for key, value in COARSE:
+        text, n = re.subn(rf"^{key} = [0-9.]+", f"{key} = {value}", text, flags=re.M)
+        if n != 1:
+            raise AssertionError(f"{key} not found once in gx120_optimal.toml")
+    return text
