@@ -37,12 +37,13 @@ class SolveOutcome:
     variables: dict
     settings: NLPSettings
     scenarios: list = dataclasses.field(default_factory=list)   # per operating point × phase: dicts
+    evaluation_index: int = 0    # which NLP scenario ``evaluation`` checks (first point, nominal phase)
 
     @property
     def verification(self) -> dict | None:
         if self.evaluation is None:
             return None
-        nlp_std = math.sqrt(max(self.nlp.out["var_0"], 0.0))
+        nlp_std = math.sqrt(max(self.nlp.out[f"var_{self.evaluation_index}"], 0.0))
         ver = self.evaluation.metrics["residual_velocity_std_rad_s"]
         return {"nlp_velocity_std_rad_s": nlp_std, "verification_velocity_std_rad_s": ver,
                 "nlp_grid_step_deg": 360.0 * self.cycle.gear_ratio / self.engine_nlp.theta_rad.size,
@@ -272,6 +273,7 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                     label=problem.name, objective=design.robust.objective)
     log(f"[{problem.name}] IPOPT: {res.solver_status} after {res.iterations} iterations, {res.seconds:.1f} s")
     mech = ev = None
+    ev_index = 0
     records = []
     if res.status == "optimal":
         mech = mechanism_from_result(problem, res, cycle.gear_ratio)
@@ -282,7 +284,7 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
             for ph in phases:
                 evj = evaluate(cyc, dataclasses.replace(mech, phase_rad=mech.phase_rad + float(ph)), limits)
                 if ev is None and abs(ph) < 1e-12:  # the first operating point at nominal phase
-                    ev = evj
+                    ev, ev_index = evj, k
                 m = evj.metrics
                 records.append({"name": name, "speed_rpm": cyc.speed_rpm, "phase_error_deg": math.degrees(ph),
                                 "weight": weight / len(phases),
@@ -296,7 +298,7 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                                 "all_constraints_satisfied": all(c["satisfied"] for c in evj.constraints.values()),
                                 "violated": [n for n, c in evj.constraints.items() if not c["satisfied"]]})
                 k += 1
-    return SolveOutcome(res.status, res, bnd, mech, ev, cycle, eng, variables, settings, records)
+    return SolveOutcome(res.status, res, bnd, mech, ev, cycle, eng, variables, settings, records, ev_index)
 
 
 def mechanism_from_result(problem, res: NLPResult, gear_ratio: float) -> Mechanism:
