@@ -126,3 +126,24 @@ def test_infeasible_problem_reports_the_conflicting_constraints():
     assert out.status == "infeasible"
     assert set(out.nlp.conflicts) & {"outer_radius", "hub_clearance"}
     assert out.mechanism is None  # never reported as a design
+
+
+def test_robust_design_checks_every_operating_point_and_phase():
+    # Two speeds × ±4° of cam phase, worst case. Every scenario's NLP figure must
+    # match its own independent re-simulation (2 %), the main evaluation is the
+    # first speed at nominal phase, and the worst case covers all scenarios.
+    from balancecam.optimize.solve import solve_problem
+
+    p = small_problem(robust__objective="worst-case", robust__phase_tolerance_deg=4.0, robust__phase_points=3)
+    data = {"speed_rpm": 1300.0}, {"speed_rpm": 1700.0}
+    from balancecam.optimize.config import ScenarioConfig
+    p = p.replace(design=dataclasses.replace(p.design, scenarios=tuple(ScenarioConfig(**d) for d in data)))
+    out = solve_problem(p, progress=False)
+    assert out.status == "optimal"
+    assert len(out.scenarios) == 6
+    for row in out.scenarios:
+        np.testing.assert_allclose(row["nlp_velocity_std_rad_s"], row["residual_velocity_std_rad_s"], rtol=0.02)
+    nominal = [r for r in out.scenarios if r["speed_rpm"] == 1300.0 and r["phase_error_deg"] == 0.0][0]
+    np.testing.assert_allclose(out.evaluation.metrics["residual_velocity_std_rad_s"],
+                               nominal["residual_velocity_std_rad_s"], rtol=1e-12)
+    assert out.verification["relative_difference"] < 0.02
