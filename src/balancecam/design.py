@@ -125,13 +125,9 @@ def gear_inertia(mech_cfg, gear_ratio: float) -> float:
 def spring_geometry(spring_cfg, **override) -> sp.SpringGeometry:
     vals = dict(material=spring_cfg.material, ends=spring_cfg.ends, wire_diameter_m=spring_cfg.wire_diameter_m,
                 mean_diameter_m=spring_cfg.mean_diameter_m, active_coils=spring_cfg.active_coils,
-                free_length_m=spring_cfg.free_length_m, end_support=_SUPPORT[spring_cfg.end_condition])
+                free_length_m=spring_cfg.free_length_m, end_support=spring_cfg.end_condition)
     vals.update(override)
     return sp.SpringGeometry(**vals)
-
-
-_SUPPORT = {"flat-parallel": "flat-parallel", "flat-pivoted": "flat-pivoted",
-            "pivoted-pivoted": "pivoted", "clamped-free": "clamped-free"}
 
 
 def mechanism_from_problem(problem, lift: LiftLaw, *, gear_ratio: float, smoothing_window_deg=0.0,
@@ -302,7 +298,7 @@ def _spring_checks(mech: Mechanism, s, f, limits, cam_frequency_Hz):
                                         mat.shear_modulus_Pa, alpha))
     y_cr_val = None if not math.isfinite(y_cr) else y_cr
     room = geo.free_length_m - geo.solid_length_m
-    C = geo.wire_diameter_m and geo.mean_diameter_m / geo.wire_diameter_m
+    C = geo.spring_index
     rec = {"material": geo.material, "ends": geo.ends, "wire_diameter_m": geo.wire_diameter_m,
            "mean_diameter_m": geo.mean_diameter_m, "outer_diameter_m": geo.mean_diameter_m + geo.wire_diameter_m,
            "active_coils": geo.active_coils, "total_coils": float(sp.total_coils(geo.active_coils, geo.ends)),

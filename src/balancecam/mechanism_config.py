@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 
 from .errors import ProblemError
+from .spring import END_SUPPORTS
 from .schema import param, section
 
 
@@ -52,7 +53,7 @@ class SpringConfig:
     free_length_m: float = param(0.08, unit="m", gt=0, doc="Free length L0 (not given by the thesis; assumed)")
     rate_N_per_m: float = param(0.0, unit="N/m", ge=0, doc="Measured rate overriding the one computed from the geometry (0 = compute; the thesis measured 24.2 kN/m)")
     preload_N: float = param(242.0, unit="N", ge=0, doc="Spring force at zero lift, P (Table 7)")
-    end_condition: str = param("flat-parallel", choices=("flat-parallel", "flat-pivoted", "pivoted-pivoted", "clamped-free"), doc="End condition for buckling (α = 0.5, 0.707, 1, 2)")
+    end_condition: str = param("flat-parallel", choices=tuple(END_SUPPORTS), doc="End condition for buckling (α = 0.5, 0.707, 1, 2; Shigley Table 10-2)")
     peened: bool = param(False, doc="Shot-peened wire (Zimmerli peened fatigue data)")
 
     def check(self, path):

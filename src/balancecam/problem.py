@@ -21,28 +21,13 @@ from pathlib import Path
 from .errors import ProblemError, UserError
 from .schema import from_table, markdown_reference, param
 
-# Sections are registered here by name → (dataclass, required). Modules that own
-# a section import this registry lazily in `_sections()` so importing problem.py
-# stays cheap and cycle-free.
-
-
 def _sections():
+    """Section name → (dataclass, required). Imported lazily to keep problem.py cycle-free."""
     from .engine.config import EngineConfig
+    from .mechanism_config import MechanismConfig
+    from .optimize.config import DesignConfig
 
-    sections = {"engine": (EngineConfig, True)}
-    try:
-        from .mechanism_config import MechanismConfig
-        sections["mechanism"] = (MechanismConfig, False)
-    except ModuleNotFoundError as exc:  # the mechanism section is added by the mechanism work
-        if exc.name != f"{__package__}.mechanism_config":
-            raise
-    try:
-        from .optimize.config import DesignConfig
-        sections["design"] = (DesignConfig, False)
-    except ModuleNotFoundError as exc:
-        if exc.name != f"{__package__}.optimize.config":
-            raise
-    return sections
+    return {"engine": (EngineConfig, True), "mechanism": (MechanismConfig, False), "design": (DesignConfig, False)}
 
 
 @dataclasses.dataclass(frozen=True)

@@ -91,7 +91,7 @@ def envelope(problem, gear_ratio: float) -> Envelope:
         follower_mass_kg=m.follower.mass_kg, guide_spacing_m=m.follower.guide_spacing_m,
         guide_overhang_m=m.follower.guide_overhang_m, mu_bushing=m.follower.friction_bushing,
         mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
-        material=m.spring.material, ends=m.spring.ends, end_support=_support(m.spring.end_condition),
+        material=m.spring.material, ends=m.spring.ends, end_support=m.spring.end_condition,
         peened=m.spring.peened, rate_override_N_per_m=0.0,
         max_pressure_angle_rad=math.radians(c.max_pressure_angle_deg),
         min_surface_curvature_radius_m=c.min_surface_curvature_radius_m, max_outer_radius_m=c.max_outer_radius_m,
@@ -121,10 +121,6 @@ def backed_off(env: Envelope, fraction: float) -> Envelope:
         min_spring_index=env.min_spring_index * (1 + f), max_spring_index=env.max_spring_index * (1 - f),
         min_surge_ratio=env.min_surge_ratio * (1 + f), max_friction_loss_J=env.max_friction_loss_J * (1 - f),
         max_spring_mass_kg=env.max_spring_mass_kg * (1 - f))
-
-
-def _support(end_condition: str) -> str:
-    return {"pivoted-pivoted": "pivoted"}.get(end_condition, end_condition)
 
 
 def bound_for(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings, omega_max: float) -> BoundResult:
