@@ -31,6 +31,7 @@ import casadi as ca
 import numpy as np
 
 from .. import spring as sp
+from ..cam import undercut_margin
 from ..mechanism import follower_forces, guide_friction_factor, tan_pressure_angle
 from .lift import LiftBasis
 
@@ -373,10 +374,8 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     lever = d0 + s
     ineq("pressure_angle", ca.vertcat(tmax * lever - (s_phi - env.offset_m),
                                       tmax * lever + (s_phi - env.offset_m)) * 1e3, 1.0)
-    rr, rp, rpp = R0 + s, s_phi, s_phi2
-    num = rr * rr + 2 * rp * rp - rr * rpp
-    den = (rr * rr + rp * rp) ** 1.5
-    ineq("curvature", (den - num * (env.roller_radius_m + env.min_surface_curvature_radius_m)) * 1e6, 1.0)
+    ineq("curvature", undercut_margin(s, s_phi, s_phi2, R0, env.roller_radius_m, env.offset_m,
+                                      env.min_surface_curvature_radius_m), 0.1)
     ineq("outer_radius", (env.max_outer_radius_m - (R0 + s_hi - env.roller_radius_m)) * 1e3, 1.0)
     ineq("hub_clearance", ((R0 + s_lo - env.roller_radius_m) - env.min_surface_radius_m) * 1e3, 1.0)
     kappa = guide_friction_factor(s, env.guide_spacing_m, env.guide_overhang_m, env.mu_bushing, env.mu_guide)
