@@ -70,6 +70,7 @@ class LiftConfig:
 
 @dataclasses.dataclass(frozen=True)
 class ConstraintsConfig:
+    zero_lift_at_crank_zero: bool = param(False, doc="Pitch radius at crank 0° equals base_radius_m (the thesis' 'initial radius', where its construction starts); false lets the whole profile move")
     max_pressure_angle_deg: float = param(30.0, unit="deg", gt=0, lt=80, doc="Largest pressure angle |ψ|")
     min_surface_curvature_radius_m: float = param(0.002, unit="m", ge=0, doc="Smallest convex cam-surface radius of curvature beyond the roller (no undercut, laser-cuttable)")
     max_outer_radius_m: float = param(0.075, unit="m", gt=0, doc="Largest cam-surface radius (envelope)")

@@ -113,6 +113,7 @@ class Envelope:
     min_surge_ratio: float
     max_friction_loss_J: float
     max_spring_mass_kg: float = math.inf
+    zero_lift_at_crank_zero: bool = False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -317,6 +318,10 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     s_lo = B.var("lift_min_m", 1, settings.lift_lower_m, settings.lift_upper_m, min(s_num.min(), 0.0), 1e-3)
     s_hi = B.var("lift_max_m", 1, settings.lift_lower_m, settings.lift_upper_m, max(s_num.max(), 0.0), 1e-3)
     B.con("lift_range", ca.vertcat(s - s_lo, s_hi - s) * 1e3, report=False)
+    if env.zero_lift_at_crank_zero:
+        # the cam's pitch radius at crank 0° is R0: the thesis' "initial radius"
+        B.con("initial_radius", ca.mtimes(ca.DM(LiftBasis(settings.nodes, np.array([env.phase_rad])).synthesis(0)),
+                                          hc) * 1e3, 0.0, 0.0, report=False)
 
     sq = spring_quantities(x, env, nominal_d=variables["wire_diameter_m"].value)
     k, P, R0 = sq["rate"], x["preload_N"], x["base_radius_m"]

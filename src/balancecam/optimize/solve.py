@@ -100,7 +100,8 @@ def envelope(problem, gear_ratio: float) -> Envelope:
         fatigue_safety_factor=c.fatigue_safety_factor, fatigue_criterion=c.fatigue_criterion,
         buckling_safety_factor=c.buckling_safety_factor, clash_allowance=c.clash_allowance,
         min_spring_index=c.min_spring_index, max_spring_index=c.max_spring_index, min_surge_ratio=c.min_surge_ratio,
-        max_friction_loss_J=c.max_friction_loss_J, max_spring_mass_kg=c.max_spring_mass_kg)
+        max_friction_loss_J=c.max_friction_loss_J, max_spring_mass_kg=c.max_spring_mass_kg,
+        zero_lift_at_crank_zero=c.zero_lift_at_crank_zero)
 
 
 def backed_off(env: Envelope, fraction: float) -> Envelope:
