@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from balancecam.dynamics import cumulative_work, periodic_speed, speed_metrics, stall_angle, time_domain_speed
 

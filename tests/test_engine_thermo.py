@@ -3,7 +3,6 @@
 import dataclasses
 
 import numpy as np
-import pytest
 
 from balancecam.engine import thermo
 from balancecam.engine.model import run_engine

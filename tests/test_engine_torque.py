@@ -1,6 +1,5 @@
 """Torque components: conservation laws, closed forms, polynomial speed form, cylinders, csv source."""
 
-import dataclasses
 
 import numpy as np
 import pytest

@@ -20,7 +20,7 @@ import numpy as np
 from . import cam as cam_geo
 from . import spring as sp
 from .dynamics import periodic_speed, speed_metrics, torque_metrics
-from .mechanism import disc_inertia, follower_forces
+from .mechanism import crank_derivatives, disc_inertia, follower_effective_mass, follower_forces
 
 LiftLaw = Callable[[np.ndarray], tuple]
 
@@ -82,13 +82,13 @@ class Mechanism:
     @property
     def effective_mass_kg(self) -> float:
         """Follower plus a third of the active spring mass [kg]."""
-        return self.follower_mass_kg + self.spring_mass_kg / 3.0
+        return follower_effective_mass(self.follower_mass_kg, self.spring_mass_kg)
 
     def lift_on_crank(self, theta_rad):
         """Lift and its crank-angle derivatives at crank angles θ: (s, s_θ, s_θθ)."""
         phi = np.mod(np.asarray(theta_rad) / self.gear_ratio + self.phase_rad, 2 * math.pi)
         s, s1, s2 = (np.asarray(v, dtype=float) for v in self.lift(phi)[:3])
-        return s, s1 / self.gear_ratio, s2 / self.gear_ratio**2
+        return (s, *crank_derivatives(s1, s2, self.gear_ratio))
 
     def forces(self, theta_rad, omega, friction=True):
         s, st, stt = self.lift_on_crank(theta_rad)
@@ -238,9 +238,7 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True) -> Evalua
     g = mech.gear_ratio
     geo = cam_geo.profile_check(mech.lift, mech.base_radius_m, mech.roller_radius_m, mech.offset_m, g)
     spring_rec, spring_cons = _spring_checks(mech, s, f, limits, wbar / (2 * math.pi) / g)
-    kappa = (mech.mu_bushing * (mech.guide_overhang_m - s + mech.guide_spacing_m)
-             + mech.mu_guide * (mech.guide_overhang_m - s)) / mech.guide_spacing_m
-    kappa_tpsi = 1.0 - kappa * np.abs(f["tan_psi"])
+    kappa_tpsi = 1.0 - f["kappa"] * np.abs(f["tan_psi"])
     cons = {
         "max_pressure_angle_deg": _constraint(geo["max_abs_pressure_angle_deg"], limits.max_pressure_angle_deg, "max", "deg"),
         "min_surface_curvature_radius_m": _constraint(geo["min_convex_surface_curvature_radius_m"]

@@ -6,7 +6,6 @@ point, and read back by ``export`` and ``evaluate``.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np

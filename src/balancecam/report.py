@@ -179,7 +179,7 @@ def report_blocks(record: dict, folder: Path) -> list:
     prob = _problem_info(r)
     blocks.append(("p", f"Status **{status}**, produced by `{r.get('kind', r.get('solver', {}) and 'nlp')}`"
                         f" (balancecam {r.get('balancecam_version', '?')})."
-                        + (f" Every constraint is met at the verification step." if r.get("all_constraints_satisfied")
+                        + (" Every constraint is met at the verification step." if r.get("all_constraints_satisfied")
                            else (" **Some constraints are violated** (see the table)." if "constraints" in r else ""))))
     blocks.append(("h2", "Problem"))
     eng = r.get("engine", {})

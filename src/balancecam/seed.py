@@ -9,12 +9,10 @@ same cam with other preloads).
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 from scipy.optimize import brentq
 
-from . import spring as sp
 from .cam import thesis_cam
 from .design import Mechanism, evaluate, mechanism_from_problem
 from .engine.model import run_engine
@@ -70,7 +68,6 @@ def seed_design(problem, cycle=None) -> SeedDesign:
     r_base = r0
     if seed.preload_reference == "base-circle":
         f = lambda rb: _construct(cycle, seed, k, P, r0, roller, rb).radius_m.min() - rb
-        lo = r0 - 1.0 * r0
         grid = np.linspace(roller + 1e-3, r0, 41)
         vals = [f(rb) for rb in grid]
         brackets = [i for i in range(len(grid) - 1) if vals[i] > 0 >= vals[i + 1]]
@@ -80,7 +77,6 @@ def seed_design(problem, cycle=None) -> SeedDesign:
                             "mechanism.seed.preload_reference = 'initial-radius'")
         i = brackets[0]
         r_base = brentq(f, grid[i], grid[i + 1], xtol=1e-9)
-        del lo
     tc = _construct(cycle, seed, k, P, r0, roller, r_base)
     P0 = P + k * (r0 - r_base)          # spring force at the initial radius (zero lift)
     mech = dataclasses.replace(geo, lift=tc.lift_law, preload_N=P0,

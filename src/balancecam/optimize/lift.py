@@ -26,7 +26,7 @@ import dataclasses
 
 import numpy as np
 
-from .._backend import is_symbolic, ops
+from .._backend import is_symbolic
 
 
 def box_kernel_factor(n, window_cam_rad):

@@ -32,7 +32,8 @@ import numpy as np
 
 from .. import spring as sp
 from ..cam import undercut_margin
-from ..mechanism import follower_forces, guide_friction_factor, tan_pressure_angle
+from ..mechanism import (crank_derivatives, follower_effective_mass, guide_friction_factor, mechanism_torque,
+                         tan_pressure_angle)
 from .lift import LiftBasis
 
 SPRING_VARIABLES = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m", "preload_N")
@@ -67,14 +68,6 @@ class EngineTorque:
 
     def torque(self, omega):
         return self.T0 + self.T1 * omega + self.T2 * omega * omega
-
-    def resampled(self, n: int) -> "EngineTorque":
-        """The same engine on a grid of ``n`` points (periodic linear interpolation)."""
-        period = (self.theta_rad[1] - self.theta_rad[0]) * self.theta_rad.size
-        th = np.linspace(0.0, period, n, endpoint=False)
-        xp = np.append(self.theta_rad, period)
-        f = lambda y: np.interp(th, xp, np.append(y, y[0]))
-        return dataclasses.replace(self, theta_rad=th, T0=f(self.T0), T1=f(self.T1), T2=f(self.T2))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -154,20 +147,18 @@ def spring_quantities(x, env: Envelope, nominal_d: float):
     k = env.rate_override_N_per_m if env.rate_override_N_per_m > 0 else sp.rate(d, D, Na, mat.shear_modulus_Pa)
     m_spring = sp.wire_mass(d, D, Na, mat.density_kg_m3)
     strengths = sp.material_strengths(d, mat, nominal_diameter_m=nominal_d)
-    return {"rate": k, "spring_mass": m_spring, "mass": env.follower_mass_kg + m_spring / 3.0,
+    return {"rate": k, "spring_mass": m_spring, "mass": follower_effective_mass(env.follower_mass_kg, m_spring),
             "material": mat, **strengths}
 
 
 def mechanism_on_grid(s, s_phi, s_phi2, omega, R0, k, P, mass, env: Envelope, g):
-    """Follower forces and crank torque on the grid (numbers or symbols)."""
-    s_t, s_tt = s_phi / g, s_phi2 / g**2
-    f = follower_forces(s, s_t, s_tt, omega, rate_N_per_m=k, preload_N=P, mass_kg=mass,
-                        base_radius_m=R0, gear_ratio=g, offset_m=env.offset_m,
-                        guide_spacing_m=env.guide_spacing_m, guide_overhang_m=env.guide_overhang_m,
-                        mu_bushing=env.mu_bushing, mu_guide=env.mu_guide)
-    torque = f["axial_N"] * s_t
-    conservative = (f["spring_N"] + f["inertia_N"]) * s_t
-    return torque, conservative, f
+    """Crank torque, its conservative part and the follower forces on the grid (numbers or symbols)."""
+    s_t, s_tt = crank_derivatives(s_phi, s_phi2, g)
+    torque, f = mechanism_torque(s, s_t, s_tt, omega, rate_N_per_m=k, preload_N=P, mass_kg=mass,
+                                 base_radius_m=R0, gear_ratio=g, offset_m=env.offset_m,
+                                 guide_spacing_m=env.guide_spacing_m, guide_overhang_m=env.guide_overhang_m,
+                                 mu_bushing=env.mu_bushing, mu_guide=env.mu_guide)
+    return torque, f["conservative_torque_Nm"], f
 
 
 class _Builder:
@@ -182,11 +173,11 @@ class _Builder:
                               ub=np.broadcast_to(ub, n) / ref, x0=np.broadcast_to(x0, n) / ref, ref=ref))
         return sym * ref
 
-    def con(self, name, expr, lb=0.0, ub=np.inf, report=True):
+    def con(self, name, expr, lb=0.0, ub=np.inf):
         expr = ca.vec(ca.vertcat(expr))
         n = expr.shape[0]
         self.cons.append(dict(name=name, expr=expr, n=n, lb=np.broadcast_to(lb, n).astype(float),
-                              ub=np.broadcast_to(ub, n).astype(float), report=report))
+                              ub=np.broadcast_to(ub, n).astype(float)))
 
     def running_sum(self, name, terms, ref=1.0):
         """Σ terms as a chain of running-sum variables; returns the total.
@@ -197,8 +188,7 @@ class _Builder:
         """
         n = terms.shape[0]
         cs = self.var(name, n, -np.inf, np.inf, 0.0, ref)
-        self.con(f"{name}_chain", ca.vertcat(cs[0] - terms[0], cs[1:] - cs[:-1] - terms[1:]) / ref, 0.0, 0.0,
-                 report=False)
+        self.con(f"{name}_chain", ca.vertcat(cs[0] - terms[0], cs[1:] - cs[:-1] - terms[1:]) / ref, 0.0, 0.0)
         return cs[n - 1]
 
     def vectors(self):
@@ -300,7 +290,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     s_phi2 = B.var("lift_curvature_m_per_rad2", N, -np.inf, np.inf, s_init[2], 1e-1)
     E = [ca.DM(basis.synthesis(k)) for k in range(3)]
     B.con("lift_map", ca.vertcat((s - ca.mtimes(E[0], hc)) * 1e3, (s_phi - ca.mtimes(E[1], hc)) * 1e2,
-                                 (s_phi2 - ca.mtimes(E[2], hc)) * 1e1), 0.0, 0.0, report=False)
+                                 (s_phi2 - ca.mtimes(E[2], hc)) * 1e1), 0.0, 0.0)
     s_num = s_init[0]
     cam_step = h / g
 
@@ -317,11 +307,11 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
 
     s_lo = B.var("lift_min_m", 1, settings.lift_lower_m, settings.lift_upper_m, min(s_num.min(), 0.0), 1e-3)
     s_hi = B.var("lift_max_m", 1, settings.lift_lower_m, settings.lift_upper_m, max(s_num.max(), 0.0), 1e-3)
-    B.con("lift_range", ca.vertcat(s - s_lo, s_hi - s) * 1e3, report=False)
+    B.con("lift_range", ca.vertcat(s - s_lo, s_hi - s) * 1e3)
     if env.zero_lift_at_crank_zero:
         # the cam's pitch radius at crank 0° is R0: the thesis' "initial radius"
         B.con("initial_radius", ca.mtimes(ca.DM(LiftBasis(settings.nodes, np.array([env.phase_rad])).synthesis(0)),
-                                          hc) * 1e3, 0.0, 0.0, report=False)
+                                          hc) * 1e3, 0.0, 0.0)
 
     sq = spring_quantities(x, env, nominal_d=variables["wire_diameter_m"].value)
     k, P, R0 = sq["rate"], x["preload_N"], x["base_radius_m"]
@@ -354,17 +344,14 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         # periodic dynamics, trapezoidal (as dynamics.periodic_speed); rows in N m
         nxt = ca.vertcat(omega[1:], omega[0])
         net_nxt = ca.vertcat(net[1:], net[0])
-        B.con(f"dynamics{tag}", 0.5 * I * (nxt * nxt - omega * omega) / h - 0.5 * (net + net_nxt) + TL, 0.0, 0.0,
-              report=False)
+        B.con(f"dynamics{tag}", 0.5 * I * (nxt * nxt - omega * omega) / h - 0.5 * (net + net_nxt) + TL, 0.0, 0.0)
         # mean speed = nominal, written as a running sum (a dense row would spoil the
         # Jacobian colouring and slow the derivative generation tenfold)
         csum = B.var(f"omega_dev_cumsum{tag}", N, -np.inf, np.inf, np.cumsum(dw0), 10.0)
-        B.con(f"mean_speed{tag}", ca.vertcat(csum[0] - dw[0], csum[1:] - csum[:-1] - dw[1:], csum[-1]), 0.0, 0.0,
-              report=False)
+        B.con(f"mean_speed{tag}", ca.vertcat(csum[0] - dw[0], csum[1:] - csum[:-1] - dw[1:], csum[-1]), 0.0, 0.0)
         # no jump at this operating point's speed (follower inertia ∝ ω²)
-        kappa_j = guide_friction_factor(sj, env.guide_spacing_m, env.guide_overhang_m, env.mu_bushing, env.mu_guide)
         ineq(f"contact_force{tag}", (f["spring_N"] + f["inertia_N"]
-                                     - env.min_contact_force_N * (1.0 - kappa_j * f["tan_psi"])) / 100.0, 1.0)
+                                     - env.min_contact_force_N * (1.0 - f["kappa"] * f["tan_psi"])) / 100.0, 1.0)
         in_constraints = objective == "worst-case" and len(scenarios) > 1
         variances.append(B.running_sum(f"variance_sum{tag}", dw * dw, 10.0) / N if in_constraints
                          else ca.sum1(dw * dw) / N)
@@ -419,7 +406,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
 
     if objective == "worst-case" and len(scenarios) > 1:
         t = B.var("worst_variance", 1, 0.0, np.inf, 1.0, 1.0)
-        B.con("epigraph", ca.vertcat(*[t - v for v in variances]), report=False)
+        B.con("epigraph", ca.vertcat(*[t - v for v in variances]))
         var = t
     else:
         var = sum(float(wj) * vj for wj, vj in zip(weights, variances))

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import spring as sp
 from ..design import Mechanism, evaluate, gear_inertia, mechanism_from_problem
-from ..dynamics import periodic_speed, speed_metrics
+from ..dynamics import periodic_speed
 from ..engine.model import run_engine
 from ..errors import UserError
 from .bound import BoundResult, convex_bound, spring_energy_capacity
