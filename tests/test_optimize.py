@@ -9,7 +9,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from balancecam.optimize.lift import LiftBasis, NodeLift, box_kernel_factor, fit_nodes
+from balancecam.cam import smoothing_factor
+from balancecam.optimize.lift import LiftBasis, NodeLift, fit_nodes
 from balancecam.problem import problem_from_dict
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
@@ -56,7 +57,7 @@ def test_box_kernel_is_a_moving_average():
     u = np.linspace(-w / 2, w / 2, 20001)
     direct = np.array([np.trapezoid(np.sin(n * (p + u)), u) / w for p in phi])
     np.testing.assert_allclose(s, direct, atol=1e-9)
-    np.testing.assert_allclose(box_kernel_factor(np.array([0.0, 1e-9]), 1.0), [1.0, 1.0], rtol=1e-15)
+    np.testing.assert_allclose(smoothing_factor(np.array([0.0, 1e-9]), 1.0), [1.0, 1.0], rtol=1e-15)
 
 
 def test_lift_numpy_and_casadi_agree():

@@ -626,7 +626,10 @@ def smoothing_factor(harmonic, width, kind="box", period=TWO_PI):
     width : float or casadi
         Kernel width [same unit as ``period``, e.g. crank rad]: the box length,
         or for ``"gaussian"`` the box width of equal variance
-        (:math:`\sigma = w/\sqrt{12}`). Must be > 0.
+        (:math:`\sigma = w/\sqrt{12}`). May be 0 (no smoothing): near
+        :math:`k w/2 = 0` the box factor uses its series
+        :math:`1 - a^2/6 + a^4/120` (equal to sin(a)/a to 1e-16 below
+        :math:`|a| = 10^{-3}`), so the expression stays finite and smooth.
     kind : {"box", "gaussian"}
         Kernel.
     period : float, default 2*pi
@@ -644,7 +647,13 @@ def smoothing_factor(harmonic, width, kind="box", period=TWO_PI):
     o = ops(width)
     if kind == "box":
         a = 0.5 * k * width
-        return o.sin(a) / a
+        series = 1.0 - a * a / 6.0 + a**4 / 120.0
+        if o.name == "casadi":
+            import casadi as ca
+            return ca.if_else(ca.fabs(a) < 1e-3, series, o.sin(a) / a)
+        a = np.asarray(a, dtype=float)
+        big = np.abs(a) >= 1e-3
+        return np.where(big, np.sin(a) / np.where(big, a, 1.0), series)
     sigma = width / math.sqrt(12.0)
     return o.exp(-0.5 * (k * sigma) ** 2)
 

@@ -6,6 +6,7 @@ import math
 import sys
 from pathlib import Path
 
+from ..cam import equivalent_points
 from ..output import result_dir, write_json
 
 
@@ -58,7 +59,7 @@ def record_of(problem, out):
                                                       "active_coils", "free_length_m", "preload_N", "base_radius_m")}
     variables["rate_N_per_m"] = float(res.out["k"])
     variables["lift_nodes_m"] = [float(v) for v in out.mechanism.lift.node_values]
-    variables["moving_average_equivalent_points_at_10deg"] = window / 10.0
+    variables["moving_average_equivalent_points_at_10deg"] = equivalent_points(window, 10.0)
     # the nominal cam phase (the evaluation shown may be at a phase error of the robust set)
     variables["cam_phase_deg"] = math.degrees(out.mechanism.phase_rad)
     record = design_record(problem, out.mechanism, out.evaluation, status="optimal", kind="nlp", solver=solver,

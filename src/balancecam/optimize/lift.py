@@ -27,41 +27,7 @@ import dataclasses
 import numpy as np
 
 from .._backend import is_symbolic
-
-
-def box_kernel_factor(n, window_cam_rad):
-    """Fourier factor of a periodic box (moving-average) kernel, sinc(n w / 2).
-
-    Parameters
-    ----------
-    n : ndarray
-        Harmonic numbers (0, 1, 2, ...).
-    window_cam_rad : float or casadi expression
-        Full kernel width in cam radians.
-
-    Returns
-    -------
-    H : ndarray or casadi expression
-        sin(x)/x with x = n w/2; the series 1 − x²/6 + x⁴/120 is used below
-        |x| < 1e-3 (both agree to 1e-16 there), so the expression stays finite
-        at w = 0.
-    """
-    x = 0.5 * np.asarray(n, dtype=float) * window_cam_rad
-    if is_symbolic(window_cam_rad):
-        import casadi as ca
-        return ca.if_else(ca.fabs(x) < 1e-3, 1 - x * x / 6 + x**4 / 120, ca.sin(x) / x)
-    x = np.asarray(x, dtype=float)
-    out = np.ones_like(x)
-    big = np.abs(x) >= 1e-3
-    out[big] = np.sin(x[big]) / x[big]
-    small = ~big
-    out[small] = 1 - x[small] ** 2 / 6 + x[small] ** 4 / 120
-    return out
-
-
-def moving_average_points(window_crank_deg, step_crank_deg):
-    """Number of samples a moving average of the given width spans (thesis: 120° / 10° = 12)."""
-    return window_crank_deg / step_crank_deg
+from ..cam import smoothing_factor
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,10 +75,10 @@ class LiftBasis:
         return np.hstack([c, s])
 
     def kernel(self, window_cam_rad):
-        """Fourier factors [H_0..H_K, H_1..H_{K-1}] of the box kernel (see :func:`box_kernel_factor`)."""
+        """Fourier factors [H_0..H_K, H_1..H_{K-1}] of the box kernel (:func:`balancecam.cam.smoothing_factor`)."""
         K = self.nodes // 2
         n = np.concatenate([np.arange(K + 1), np.arange(1, K)])
-        return box_kernel_factor(n, window_cam_rad)
+        return smoothing_factor(n, window_cam_rad, "box")
 
     def evaluate(self, node_values, window_cam_rad=0.0):
         """Lift and its first two derivatives w.r.t. cam angle at ``phi_rad``.
