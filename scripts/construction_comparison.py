@@ -204,12 +204,18 @@ def write(rows, sweep, w_opt, problem):
                "The residual against the window has **no interior stationary minimum**: it rises monotonically with "
                f"the window over {ok[0]['window_deg']:g}–{ok[-1]['window_deg']:g}°"
                + (f", and the NLP is infeasible at {', '.join(f'{b:g}' for b in bad)}°" if bad else "")
-               + ": the optimum sits where a narrower window stops being buildable on this envelope."), "",
-              "Both construction optima fail the check's spring fatigue row: the construction is not band-limited, "
-              f"and the harmonics above the {problem.design.lift.max_harmonic}th, which the NLP's surge bound does not "
-              "count, reach the coil in the checking simulation (damped wave solution): the NLP calls these designs "
-              "optimal and the check rejects them, an open defect of the construction family. The free-form row is "
-              "the continuous NLP optimum of problems/gx120_optimal.toml (no discrete spring search).", ""]
+               + ": the optimum sits where a narrower window stops being buildable on this envelope."), ""]
+    H = problem.design.lift.max_harmonic
+    failing = [r["design"] for r in rows[1:3] if "constraints" in r and not r["all_constraints_satisfied"]]
+    lines += [(f"Construction optima that fail the checking simulation: {', '.join(failing)}. " if failing else
+               "Both construction optima pass every check of the checking simulation. ")
+              + (f"The construction is band-limited to its first {H} harmonics (`design.lift.max_harmonic`), so the "
+                 "NLP's surge rows hold every harmonic the cam has and the check (damped wave solution, all "
+                 "harmonics, every speed) agrees with them. " if H else
+                 "The construction is not band-limited (`max_harmonic = 0`): its harmonics above the surge ratio's "
+                 "reach the coil in the check. ")
+              + "The free-form row is the continuous NLP optimum of problems/gx120_optimal.toml (no discrete "
+                "spring search).", ""]
     lines += ["## Residual against the window", "",
               "Each point: the construction family's optimum (spring, preload, plate) with the window held there, "
               "warm-started from the free-window optimum. ![window sweep](window_sweep.png)", "",

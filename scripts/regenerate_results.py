@@ -259,7 +259,19 @@ def write_readme(results: Path, entries: list[dict]) -> None:
         lines += ["", "## The thesis' construction as a design family: "
                   "[gx120_construction_comparison](gx120_construction_comparison/README.md)", "",
                   "The thesis' design as built, the construction family optimised (window free) and the free-form "
-                  "optimum on one envelope and one check; `python scripts/construction_comparison.py` regenerates it."]
+                  "optimum on one envelope and one check; `python scripts/construction_comparison.py` regenerates it.",
+                  "", "| design | residual std [rad/s] | friction [J/cycle] | window [deg] | spring | constraints |",
+                  "|---|---|---|---|---|---|"]
+        cmp = json.loads((cmp_readme.parent / "comparison.json").read_text())
+        for r in cmp["rows"]:
+            if r.get("residual_velocity_std_rad_s") is None:
+                continue
+            spring = (f"{r['material']} d {1e3 * r['wire_diameter_m']:.2f} mm, {r['active_coils']:.2f} coils, "
+                      f"{r['rate_N_per_m'] / 1e3:.1f} kN/m")
+            window = "—" if r.get("window_deg") is None else f"{r['window_deg']:.1f}"
+            verdict = "all satisfied" if r["all_constraints_satisfied"] else f"violates {len(r['violated'])}"
+            lines.append(f"| {r['design']} | {r['residual_velocity_std_rad_s']:.3f} | "
+                         f"{r['friction_loss_J_per_cycle']:.3f} | {window} | {spring} | {verdict} |")
     ms = results / "gx120_optimal_multistart" / "multistart.json"
     if ms.is_file():
         m = json.loads(ms.read_text())

@@ -155,3 +155,13 @@ def test_freeing_the_window_moves_it():
     w = float(out.nlp.x["smoothing_window_deg"][0])
     assert abs(w - 120.0) > 10.0
     assert out.evaluation.metrics["residual_velocity_std_rad_s"] < 1.994  # the thesis' design as built
+    # band-limited (max_harmonic = 6): the exported lift has no harmonic above the 6th, so the
+    # NLP's surge rows hold its whole spectrum, and the checking simulation (damped wave
+    # solution, every harmonic, every speed of 1200-3600 rpm) passes every constraint the NLP held
+    H = problem.design.lift.max_harmonic
+    phi = 2 * math.pi * np.arange(720) / 720
+    spectrum = np.abs(np.fft.rfft(out.mechanism.lift(phi)[0])) / 360
+    assert spectrum[H] > 1e-4  # the band is used (0.1 mm and more) ...
+    np.testing.assert_allclose(spectrum[H + 1:], 0.0, rtol=0, atol=1e-12)  # ... and nothing above it (round-off)
+    failed = [n for n, c in out.evaluation.constraints.items() if not c["satisfied"]]
+    assert failed == []

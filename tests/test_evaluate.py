@@ -130,3 +130,25 @@ def test_cli_rejects_a_folder_without_design(tmp_path):
     from balancecam.cli import main
 
     assert main(["evaluate", str(tmp_path), str(PROBLEMS / "gx120_optimal.toml"), "--out", str(tmp_path / "x")]) == 2
+
+
+@pytest.mark.parametrize("law", ["trigonometric", "periodic_spline"])
+def test_design_lift_rebuilds_the_recorded_lift_law(law):
+    # a construction design records its window (inside the construction) apart from the lift's own
+    # kernel (0): the rebuilt lift must be the solved one, not the nodes smoothed a second time
+    from balancecam.evaluate_designs import design_lift
+    from balancecam.optimize.lift import ConstructionLift, NodeLift
+
+    rng = np.random.default_rng(3)
+    nodes = 1e-3 * rng.standard_normal(72)
+    solved = ConstructionLift(nodes) if law == "periodic_spline" else NodeLift(nodes, 0.0)
+    record = {"variables": {"lift_nodes_m": nodes.tolist(), "smoothing_window_deg": 58.4, "lift_law": law,
+                            "lift_window_deg": 0.0}}
+    lift, window = design_lift(".", record, 2.0)
+    phi = np.linspace(0, 2 * np.pi, 1000, endpoint=False)
+    assert window == 58.4
+    for mine, theirs in zip(lift(phi), solved(phi)):
+        np.testing.assert_allclose(mine, theirs, rtol=0, atol=1e-15)  # same law, same numbers
+    # a nodes-family record without the two keys keeps its window as the kernel
+    plain, _ = design_lift(".", {"variables": {"lift_nodes_m": nodes.tolist(), "smoothing_window_deg": 30.0}}, 2.0)
+    np.testing.assert_allclose(plain(phi)[0], NodeLift(nodes, np.radians(30.0) / 2.0)(phi)[0], rtol=0, atol=1e-15)

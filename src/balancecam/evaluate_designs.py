@@ -29,7 +29,7 @@ from .design import evaluate, mechanism_from_problem
 from .engine.model import run_engine
 from .errors import UserError
 from .optimize.config import ConstraintsConfig
-from .optimize.lift import NodeLift
+from .optimize.lift import ConstructionLift, NodeLift
 from .output import read_csv
 from .record import read_design_json
 
@@ -97,7 +97,12 @@ def design_lift(folder, record: dict, gear_ratio: float):
     var = record.get("variables") or {}
     if var.get("lift_nodes_m"):
         window = float(var.get("smoothing_window_deg") or 0.0)
-        return NodeLift(np.asarray(var["lift_nodes_m"], dtype=float), math.radians(window) / gear_ratio), window
+        nodes = np.asarray(var["lift_nodes_m"], dtype=float)
+        if var.get("lift_law") == "periodic_spline":  # the construction family's spline through its points
+            return ConstructionLift(nodes), window
+        # the trigonometric series, smoothed by its own window (0 when the window is inside a construction)
+        kernel = float(var.get("lift_window_deg", window))
+        return NodeLift(nodes, math.radians(kernel) / gear_ratio), window
     path = Path(folder) / "profile.csv"
     if not path.is_file():
         raise UserError(f"{folder}: neither design.json variables.lift_nodes_m nor profile.csv to rebuild the lift")

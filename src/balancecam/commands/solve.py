@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from ..cam import equivalent_points
+from ..optimize.lift import ConstructionLift
 
 
 def register(subparsers):
@@ -67,6 +68,10 @@ def record_of(problem, out):
                 at_bounds[name] = {"at": side, "bound": b}
     variables["rate_N_per_m"] = float(res.out["rate_N_per_m"])
     variables["lift_nodes_m"] = [float(v) for v in out.mechanism.lift.node_values]
+    # how the nodes make the lift (balancecam.evaluate_designs.design_lift rebuilds it from these)
+    lift = out.mechanism.lift
+    variables["lift_law"] = "periodic_spline" if isinstance(lift, ConstructionLift) else "trigonometric"
+    variables["lift_window_deg"] = math.degrees(getattr(lift, "window_cam_rad", 0.0)) * out.cycle.gear_ratio
     variables["moving_average_equivalent_points_at_10deg"] = equivalent_points(window, 10.0)
     # the nominal cam phase (the evaluation shown may be at a phase error of the robust set)
     variables["cam_phase_deg"] = math.degrees(out.mechanism.phase_rad)
@@ -132,7 +137,7 @@ def run(args) -> int:
     return 0
 
 
-def discrete_design(problem, outcome, record, *, progress=True, workers=2):
+def discrete_design(problem, outcome, record, *, progress=True, workers=1):
     """The best buyable spring around a continuous optimum, as (outcome, record, search).
 
     The chosen candidate's record carries the continuous optimum's figures

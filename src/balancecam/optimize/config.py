@@ -66,7 +66,7 @@ class LiftConfig:
     nodes: int = param(96, unit="-", ge=8, le=2048, doc="Lift nodes over one cam revolution (trigonometric interpolation); 96 is within 0.4 % of 144 on the GX120")
     lower_m: float = param(-0.012, unit="m", doc="Lowest lift allowed (below the base pitch radius)")
     upper_m: float = param(0.025, unit="m", doc="Highest lift allowed")
-    max_harmonic: int = param(0, unit="-", ge=0, doc="Highest cam-order harmonic the lift may contain (band limit, so the spring's surge stays above every harmonic at top speed); 0 = all that the nodes carry (nodes / 2). family = 'construction' (not band-limited): the harmonic the surge ratio is held to, every harmonic of the construction counting in the surge force; 0 = its points / 2")
+    max_harmonic: int = param(0, unit="-", ge=0, doc="Highest cam-order harmonic the lift may contain (band limit, so the spring's surge stays above every harmonic at top speed); 0 = all that the nodes carry (nodes / 2). family = 'construction': the cam is the construction's first max_harmonic harmonics (band-limited, so the surge rows hold its whole spectrum); 0 = the periodic spline through the construction's points (the thesis' construction exactly, every harmonic up to points / 2)")
 
     def check(self, path):
         if self.lower_m >= self.upper_m:

@@ -267,9 +267,15 @@ def _construction_lift(B, eng: EngineTorque, env: Envelope, variables: dict, set
     values) and integrated against the spring (rate from Eq. 47 or the
     envelope's override, force ``preload_N`` at zero lift) by
     :func:`balancecam.cam.construction_lift`; its linearly detrended points
-    (the stated closure correction) are the variables ``construction_knots_m``,
-    tied to that expression by one row each, and the lift on the grid is their
-    trigonometric interpolant (the same linear rows as the ``nodes`` family).
+    (the stated closure correction) are the variables ``construction_lift_m``,
+    tied to that expression by one row each. The cam's lift on the grid is
+
+    * with ``max_harmonic`` H below the points' Nyquist order (band-limited):
+      the first H harmonics of the points' trigonometric interpolant, the
+      nodes family's series, so the surge rows hold every harmonic the cam
+      has; the construction's sharper features above H are dropped;
+    * with ``max_harmonic = 0``: the periodic cubic spline through the points,
+      ``design-seed``'s lift law (the thesis' construction exactly).
 
     Returns
     -------
@@ -278,7 +284,7 @@ def _construction_lift(B, eng: EngineTorque, env: Envelope, variables: dict, set
         knots' Fourier coefficients ``knot_coefficients``, the harmonic
         ``amplitudes`` n = 1..H for the surge bound (as the ``nodes`` family's;
         the check adds every harmonic, damped), the surge ratio's harmonic ``H``
-        (``max_harmonic``, or N/2 − 1), ``lift_zero`` (lift at crank 0), and the outputs
+        (``max_harmonic``, or N/2 − 1), ``banded``, ``lift_zero`` (lift at crank 0), and the outputs
         ``knots_m``, ``closure_error_m``, ``torque_Nm`` (smoothed, mean-free).
     """
     from ..errors import UserError
@@ -320,38 +326,54 @@ def _construction_lift(B, eng: EngineTorque, env: Envelope, variables: dict, set
                                                                 con["cam_step_rad"])) * 10.0, 0.0, 0.0)
     closure = steps[nc - 1]
     knots = ca.vertcat(0.0, steps[:nc - 1] - closure * (np.arange(1, nc) / nc))   # the linear detrend
-    # the periodic cubic spline through the points (as design-seed's lift law), in sparse
-    # form: knot second derivatives as variables with their tridiagonal rows
-    spline = PeriodicSpline.uniform(nc)
-    A, C = spline.knot_system()
-    m0 = np.linalg.solve(A, C @ knots0)
-    m = B.var("construction_knot_curvature_m_per_rad2", nc, -np.inf, np.inf, m0, 1e-1)
-    B.con("construction_spline", (ca.mtimes(ca.DM(A), m) - ca.mtimes(ca.DM(C), knots)) * 10.0, 0.0, 0.0)
-    Y, Q = spline.local_matrices(th / g + env.phase_rad)
-    s_init = [Y[j] @ knots0 + Q[j] @ m0 for j in range(3)]
+    # the points' Fourier coefficients (trigonometric interpolant), linear rows: a sparse Hessian
+    Fk = LiftBasis(nc, np.zeros(1)).analysis
+    coef = B.var("construction_harmonics_m", nc, -np.inf, np.inf, Fk @ knots0, 1e-3)
+    B.con("construction_harmonics", (coef - ca.mtimes(ca.DM(Fk), knots)) * 1e3, 0.0, 0.0)
+    K = nc // 2
+    banded = 0 < env.max_harmonic < K
+    H = env.max_harmonic if banded else K - 1
+    phi = th / g + env.phase_rad
+    if banded:
+        # band-limited: the cam is the points' first H harmonics (a trigonometric series, as
+        # the nodes family's), so the lift has no harmonic the surge rows do not hold
+        band = _band(nc, H)
+        basis = LiftBasis(nc, phi)
+        c_band = coef[band.tolist()]
+        E = [ca.sparsify(ca.DM(basis.synthesis(j)[:, band])) for j in range(3)]
+        s_init = [basis.synthesis(j)[:, band] @ (Fk @ knots0)[band] for j in range(3)]
+        on_grid = [ca.mtimes(E[j], c_band) for j in range(3)]
+        lift_zero = ca.mtimes(ca.DM(LiftBasis(nc, np.array([env.phase_rad])).synthesis(0)[:, band]), c_band)
+    else:
+        # the periodic cubic spline through the points (as design-seed's lift law), in sparse
+        # form: knot second derivatives as variables with their tridiagonal rows
+        spline = PeriodicSpline.uniform(nc)
+        A, C = spline.knot_system()
+        m0 = np.linalg.solve(A, C @ knots0)
+        m = B.var("construction_knot_curvature_m_per_rad2", nc, -np.inf, np.inf, m0, 1e-1)
+        B.con("construction_spline", (ca.mtimes(ca.DM(A), m) - ca.mtimes(ca.DM(C), knots)) * 10.0, 0.0, 0.0)
+        Y, Q = spline.local_matrices(phi)
+        s_init = [Y[j] @ knots0 + Q[j] @ m0 for j in range(3)]
+        on_grid = [ca.mtimes(ca.sparsify(ca.DM(Y[j])), knots)
+                   + ca.mtimes(ca.sparsify(ca.DM(Q[j])), m) for j in range(3)]
+        Yz, Qz = spline.local_matrices(np.array([env.phase_rad]))
+        lift_zero = ca.mtimes(ca.DM(Yz[0]), knots) + ca.mtimes(ca.DM(Qz[0]), m)
     s = B.var("lift_m", N, -np.inf, np.inf, s_init[0], 1e-3)
     s_phi = B.var("lift_slope_m_per_rad", N, -np.inf, np.inf, s_init[1], 1e-2)
     s_phi2 = B.var("lift_curvature_m_per_rad2", N, -np.inf, np.inf, s_init[2], 1e-1)
-    on_grid = [ca.mtimes(ca.sparsify(ca.DM(Y[j])), knots)
-               + ca.mtimes(ca.sparsify(ca.DM(Q[j])), m) for j in range(3)]
     B.con("lift_map", ca.vertcat((s - on_grid[0]) * 1e3, (s_phi - on_grid[1]) * 1e2, (s_phi2 - on_grid[2]) * 1e1),
           0.0, 0.0)
-    # harmonic amplitudes of the points (those of the spline up to its small end attenuation) for the surge bound
-    Fk = LiftBasis(nc, np.zeros(1)).analysis
-    coef = B.var("construction_harmonics_m", nc, -np.inf, np.inf, Fk @ knots0, 1e-3)
-    B.con("construction_harmonics", (coef - ca.mtimes(ca.DM(Fk), knots)) * 1e3, 0.0, 0.0)  # linear: a sparse Hessian
-    K = nc // 2
-    H = env.max_harmonic if 0 < env.max_harmonic < K else K - 1
+    # harmonic amplitudes n = 1..H for the surge bound: the whole spectrum when band-limited;
+    # the spline's (those of the points up to its small end attenuation) below H otherwise
     amps = [ca.sqrt(coef[n] * coef[n] + coef[K + n] * coef[K + n] + 1e-12) for n in range(1, H + 1)]
-    Yz, Qz = spline.local_matrices(np.array([env.phase_rad]))
-    lift_zero = ca.mtimes(ca.DM(Yz[0]), knots) + ca.mtimes(ca.DM(Qz[0]), m)
     return {"s": s, "s_phi": s_phi, "s_phi2": s_phi2, "s_init": s_init[0], "knot_coefficients": coef,
-            "amplitudes": amps, "H": H, "lift_zero": lift_zero, "knots_m": knots,
+            "amplitudes": amps, "H": H, "lift_zero": lift_zero, "knots_m": knots, "banded": banded,
             "closure_error_m": closure, "torque_Nm": con["torque_smoothed_Nm"]}
 
 
 def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
-          init: dict | None = None, slack: bool = False, objective: str = "weighted"):
+          init: dict | None = None, slack: bool = False, objective: str = "weighted",
+          parameters: tuple = ()):
     """Build the NLP. Returns the builder, objective and helper functions.
 
     Parameters
@@ -602,6 +624,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
            "surge_force_bound_N": extra + 0.0 * k}
     if settings.family == "construction":
         out.update({f"construction_{key}": lift_part[key] for key in ("knots_m", "closure_error_m", "torque_Nm")})
+        out["construction_harmonics_m"] = lift_part["knot_coefficients"]
     out.update({f"variance_{j}": v for j, v in enumerate(variances)})
     out.update({f"friction_loss_{j}": f for j, f in enumerate(frictions)})
     outputs = ca.Function("outputs", [B.vectors()[0]], list(out.values()), ["x"], list(out))

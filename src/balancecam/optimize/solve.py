@@ -23,7 +23,7 @@ from ..errors import UserError
 from .bound import BoundResult, convex_bound, spring_energy_capacity
 from .config import VARIABLES, DesignConfig
 from .lift import ConstructionLift, NodeLift, fit_nodes
-from .nlp import EngineTorque, Envelope, NLPResult, NLPSettings, Scenario, Variable, full_coefficients, solve as nlp_solve
+from .nlp import EngineTorque, Envelope, NLPResult, NLPSettings, Scenario, Variable, _band, full_coefficients, solve as nlp_solve
 
 
 @dataclasses.dataclass(repr=False)
@@ -330,10 +330,19 @@ def mechanism_from_result(problem, res: NLPResult, gear_ratio: float) -> Mechani
     window = float(x["smoothing_window_deg"][0])
     lift_cfg = problem.design.lift
     if lift_cfg.family == "construction":
-        # the construction's detrended points joined as in the NLP and design-seed (periodic cubic spline)
         nc = construction_points(lift_cfg, gear_ratio)
-        lift = ConstructionLift(np.asarray(res.out["construction_knots_m"], dtype=float).ravel())
-        top = lift_cfg.max_harmonic if 0 < lift_cfg.max_harmonic < nc // 2 else nc // 2 - 1
+        if 0 < lift_cfg.max_harmonic < nc // 2:
+            # band-limited: the points' first max_harmonic harmonics, as in the NLP (the
+            # window is inside the construction, so the lift itself is not smoothed again)
+            top = lift_cfg.max_harmonic
+            coef = np.asarray(res.out["construction_harmonics_m"], dtype=float).ravel()
+            band = _band(nc, top)
+            nodes = np.linalg.solve(_analysis(nc), full_coefficients(coef[band], nc, top))
+            lift = NodeLift(nodes, 0.0)
+        else:
+            # the construction's detrended points joined as in the NLP and design-seed (periodic cubic spline)
+            top = nc // 2 - 1
+            lift = ConstructionLift(np.asarray(res.out["construction_knots_m"], dtype=float).ravel())
     else:
         coef = full_coefficients(x["lift_coefficients"], lift_cfg.nodes, lift_cfg.max_harmonic)
         nodes = np.linalg.solve(_analysis(lift_cfg.nodes), coef)
