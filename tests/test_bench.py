@@ -15,7 +15,7 @@ from balancecam import bench as B
 from balancecam.cli import main
 from balancecam.dynamics import periodic_speed
 from balancecam.problem import load_problem
-from balancecam.variability import VariabilitySpec, draw_cycles, multi_cycle_speed, variability_statistics
+from balancecam.variability import VariabilitySpec, draw_cycles, multi_cycle_speed
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -22,7 +22,7 @@ from balancecam import output
 from balancecam.export import lift_from_table
 from balancecam.output import MANIFEST, read_csv, result_dir
 
-from _cli import DESIGN, check_outcome, error_lines, leftovers, run
+from _cli import DESIGN, error_lines, leftovers, run
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM = ROOT / "problems" / "two_stroke.toml"
