@@ -141,9 +141,20 @@ class NodeLift:
 
     def __call__(self, phi):
         phi = np.asarray(phi, dtype=float)
-        basis = LiftBasis(len(self.node_values), phi.ravel())
+        M = len(self.node_values)
+        K = M // 2
+        basis = LiftBasis(M, np.zeros(1))
         hc = basis.kernel(self.window_cam_rad) * (basis.analysis @ np.asarray(self.node_values, dtype=float))
-        return tuple((basis.synthesis(k) @ hc).reshape(phi.shape) for k in range(4))
+        # the series and its derivatives from one cos/sin table: d/dφ [a cos nφ + b sin nφ] = n [b cos nφ − a sin nφ]
+        a, b = hc[:K + 1], np.concatenate([[0.0], hc[K + 1:], [0.0]])
+        n = np.arange(K + 1)
+        arg = np.multiply.outer(phi.ravel(), n)
+        c, s = np.cos(arg), np.sin(arg)
+        out = []
+        for k in range(4):
+            out.append((c @ a + s @ b).reshape(phi.shape))
+            a, b = n * b, -n * a
+        return tuple(out)
 
 
 @dataclasses.dataclass(frozen=True)
