@@ -152,7 +152,7 @@ def coarse_front(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("pareto")
     prob = coarse_problem(tmp)
     out = tmp / "front"
-    rc = balancecam(["pareto", str(prob), "--points", "4", "--workers", "2", "--html", "knee",
+    rc = balancecam(["pareto", str(prob), "--points", "4", "--workers", "2", "--designs", "all", "--html", "knee",
                      "--compare", str(PROBLEMS / "gx120_seed_design.toml"), "--out", str(out)])
     assert rc == 0
     with open(out / "pareto.csv", newline="") as fh:
@@ -195,6 +195,30 @@ def test_coarse_front_writes_a_solve_format_folder_per_point(coarse_front):
     knee = summ["knee"]
     if knee is not None:
         assert (out / knee["design_dir"] / "report.html").is_file()
+
+
+def test_default_sweep_writes_the_knee_folder_only_and_the_same_numbers(coarse_front, tmp_path):
+    # --designs knee (the default): every point in pareto.csv, one design folder (written after
+    # the sweep from the design its worker kept); serial in this process, the 2-point sweep's
+    # ε level is the 4-point sweep's f_max/2 from the same start (the anchor)
+    prob, out, rows, summ = coarse_front
+    rc = balancecam(["pareto", str(prob), "--points", "2", "--workers", "1", "--compare", "none",
+                     "--out", str(tmp_path / "knee")])
+    assert rc == 0
+    with open(tmp_path / "knee" / "pareto.csv", newline="") as fh:
+        krows = list(csv.DictReader(fh))
+    assert len(krows) == 2
+    # two points have no knee: the folder is the smoothest point's (the unconstrained anchor, last row)
+    assert json.loads((tmp_path / "knee" / "pareto.json").read_text())["knee"] is None
+    folders = sorted(p.name for p in (tmp_path / "knee" / "points").iterdir())
+    assert [r["design_dir"] for r in krows] == ["", "points/01"] and folders == ["01"]
+    d = tmp_path / "knee" / "points" / "01"
+    for f in ("design.json", "profile.csv", "cam.dxf", "cam.pdf", "report.md", "report.html"):
+        assert (d / f).is_file(), f
+    mid = next(r for r in rows if abs(float(r["epsilon"]) - float(krows[0]["epsilon"])) < 1e-12)
+    # same IPOPT problem from the same start in another process: round-off apart
+    assert float(krows[0]["residual_velocity_std_rad_s"]) == pytest.approx(
+        float(mid["residual_velocity_std_rad_s"]), rel=1e-6)
 
 
 def test_dask_cluster_gives_the_process_pool_numbers(coarse_front, tmp_path):

@@ -130,7 +130,7 @@ class Design:
         return out
 
 
-def solve(problem, *, discrete: bool | None = None, progress: bool = False, workers: int = 2) -> Design:
+def solve(problem, *, discrete: bool | None = None, progress: bool = False, workers: int = 1) -> Design:
     """Solve a problem exactly as ``balancecam solve`` does.
 
     Parameters
@@ -143,7 +143,8 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     progress : bool
         Print solver and search progress to stderr.
     workers : int
-        Processes for the spring search.
+        Processes for the spring search (1: in this process, reusing the continuous solve's NLP; see
+        :func:`balancecam.optimize.discrete.discrete_search`).
 
     Returns
     -------
@@ -166,7 +167,7 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     return Design(solved, outcome, record, search)
 
 
-def buyable_spring(problem, design: Design, *, progress: bool = False, workers: int = 2) -> Design:
+def buyable_spring(problem, design: Design, *, progress: bool = False, workers: int = 1) -> Design:
     """The best buyable spring around a continuous design (the search ``solve`` runs).
 
     Parameters

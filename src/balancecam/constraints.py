@@ -484,8 +484,13 @@ def tighten(limit, kind: str, fraction: float, scale: float):
     return lim - step if kind == "max" else lim + step
 
 
+def is_limited(limit) -> bool:
+    """A limit that holds: a finite number, or a symbol (an NLP parameter, always on)."""
+    return is_symbolic(limit) or math.isfinite(limit)
+
+
 def _finite(key):
-    return lambda lim, q: math.isfinite(getattr(lim, key))
+    return lambda lim, q: is_limited(getattr(lim, key))
 
 
 def _sq(x):

@@ -19,7 +19,7 @@ each warm-started from the nearest solved point. Points run in parallel on a
 local process pool (--workers) or on a dask.distributed cluster (--scheduler).
 Writes pareto.csv, pareto.json, pareto.png (front, knee, dominated and failed
 points, the thesis' design) and points/NN/ design folders in the solve format,
-each with report.md (and report.html)."""
+each with report.md (and report.html): the knee's only by default (--designs)."""
 
 
 def register(subparsers):
@@ -39,8 +39,11 @@ def register(subparsers):
     p.add_argument("--compare", metavar="PROBLEM", help="problem whose [mechanism] is the thesis design to plot "
                    "(default: a problem next to PROBLEM.toml with the same engine, a [mechanism] and no [design]; "
                    "else PROBLEM.toml's own mechanism with the [mechanism.seed] defaults); 'none' to skip")
+    p.add_argument("--designs", default="knee", choices=("knee", "all", "none"),
+                   help="which points get a design folder points/NN/ (cut files, drawing, plots, report): the "
+                        "knee (default), all, or none; every point is in pareto.csv either way")
     p.add_argument("--html", default="all", choices=("all", "knee", "none"),
-                   help="which points get a self-contained report.html (report.md always; default all)")
+                   help="which of those folders get a self-contained report.html (report.md always; default all)")
     p.add_argument("--out", metavar="DIR", help="output folder (default results/<problem name>_pareto/)")
     p.set_defaults(func=run)
 
@@ -63,7 +66,7 @@ def pareto_rows(result) -> list[dict]:
             row[c] = v.get(c, math.nan)
         row.update(status=status, feasible=int(p["feasible"]), dominated=int(p["dominated"]),
                    on_front=int(p["on_front"]), knee=int(p["knee"]), iterations=p["iterations"],
-                   seconds=p["seconds"], design_dir=f"points/{p['index']:02d}")
+                   seconds=p["seconds"], design_dir=f"points/{p['index']:02d}" if p["files"] else "")
         rows.append(row)
     return rows
 
@@ -170,7 +173,7 @@ def run(args) -> int:
     compare = resolve_compare(problem, Path(args.problem), args.compare)
     out = Path(args.out) if args.out else Path("results") / f"{problem.name}_pareto"
     result = sweep(problem, objective=args.objective, points=args.points, workers=args.workers,
-                   scheduler=args.scheduler, start=args.start, html=args.html)
+                   scheduler=args.scheduler, start=args.start, designs=args.designs, html=args.html)
     thesis = position = None
     if compare is not None:
         print(f"pareto {problem.name}: thesis design from {compare.name} ...", file=sys.stderr)
@@ -180,6 +183,8 @@ def run(args) -> int:
     rows = pareto_rows(result)
     with result_dir(out) as tmp:
         for p in result.points:
+            if not p["files"]:
+                continue
             d = tmp / "points" / f"{p['index']:02d}"
             d.mkdir(parents=True)
             for name, data in p["files"].items():

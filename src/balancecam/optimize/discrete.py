@@ -109,19 +109,6 @@ def merit(scenarios: list[dict], objective: str) -> float:
     return float(np.sqrt(np.sum(w * r**2) / np.sum(w)))
 
 
-def warm_start(outcome) -> dict:
-    """``init`` for :func:`~balancecam.optimize.solve.solve_problem` from a solved outcome (all scenarios)."""
-    from .nlp import SCALAR_VARIABLES
-
-    x = outcome.nlp.x
-    init = {name: float(x[name][0]) for name in SCALAR_VARIABLES}
-    init["lift_nodes"] = np.asarray(outcome.mechanism.lift.node_values, dtype=float)
-    devs = [np.asarray(x[k], dtype=float) for k in sorted((k for k in x if k.startswith("omega_dev_rad_s")),
-                                                           key=lambda k: int(k.rsplit("_", 1)[-1]) if k[-1].isdigit() else 0)]
-    init["omega_dev_rad_s"] = devs if len(devs) > 1 else devs[0]
-    return init
-
-
 def candidates(problem, outcome) -> list[tuple[float, float]]:
     """The (wire diameter [m], active coils) pairs around a continuous outcome, inside the variables' bounds."""
     from .solve import design_variables
@@ -213,7 +200,7 @@ class DiscreteSearch:
                 "chosen_design": self.best_row}
 
 
-def discrete_search(problem, outcome, *, workers: int = 2, progress: bool = True) -> DiscreteSearch:
+def discrete_search(problem, outcome, *, workers: int = 1, progress: bool = True) -> DiscreteSearch:
     """Search the buyable springs around a continuous optimum.
 
     Parameters
@@ -222,7 +209,12 @@ def discrete_search(problem, outcome, *, workers: int = 2, progress: bool = True
     outcome : balancecam.optimize.solve.SolveOutcome
         The continuous optimum (status ``optimal``).
     workers : int
-        Worker processes (1 = serial, in this process).
+        1 (default): the candidates one after another in this process, each a
+        warm primal–dual re-solve of the continuous optimum's prepared NLP
+        (:class:`balancecam.optimize.nlp.PreparedNLP`: about a second each on
+        gx120_optimal). More: worker processes, each building its own NLP
+        (worth it only for many candidates or a multi-band material whose
+        candidates fall in other strength bands).
     progress : bool
         One line per finished candidate on stderr.
 
@@ -238,8 +230,9 @@ def discrete_search(problem, outcome, *, workers: int = 2, progress: bool = True
     Notes
     -----
     Enumeration rather than branch and bound: with 2 × ``neighbours`` sizes and
-    two coil counts there are at most 4 × ``neighbours`` candidates, each an
-    independent warm-started NLP, so they run side by side on a process pool.
+    two coil counts there are at most 4 × ``neighbours`` candidates, each the
+    continuous NLP with ``d`` and ``Na`` held by their bounds, started from the
+    continuous optimum's primal and dual solution.
     """
     if outcome.status != "optimal":
         raise UserError(f"{problem.name}: the discrete search needs an optimal continuous design, got {outcome.status}")
@@ -252,7 +245,8 @@ def discrete_search(problem, outcome, *, workers: int = 2, progress: bool = True
             "objective": float(outcome.nlp.objective), "merit_rad_s": cont_merit, "merit": objective,
             "feasible": all(s["all_constraints_satisfied"] for s in outcome.scenarios)}
     pairs = candidates(problem, outcome)
-    init = warm_start(outcome)
+    from .solve import neighbour_start
+    init = neighbour_start(outcome)
     log = (lambda msg: print(msg, file=sys.stderr, flush=True)) if progress else (lambda msg: None)
     log(f"[{problem.name}] discrete search: {len(pairs)} buyable springs around d {1e3 * cont['wire_diameter_m']:.3f} mm, "
         f"Na {cont['active_coils']:.3f} (continuous {objective} residual {cont_merit:.4g} rad/s)")

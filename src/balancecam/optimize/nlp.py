@@ -249,6 +249,11 @@ def _band(nodes: int, max_harmonic: int) -> np.ndarray:
     return np.concatenate([a, b])
 
 
+def _limit_field(cst) -> str:
+    """The ``design.constraints`` field a registry constraint's limit is (its problem key's last part)."""
+    return (cst.limit_key or "").rsplit(".", 1)[-1]
+
+
 def full_coefficients(reduced, nodes: int, max_harmonic: int) -> np.ndarray:
     """Band-limited coefficients embedded in the full [a_0..a_K, b_1..b_{K-1}] vector (zeros elsewhere)."""
     out = np.zeros(2 * (nodes // 2) - 1 + 1)
@@ -389,6 +394,11 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         a non-negative slack (one per group, in the group's dimensionless row
         units) and the objective is the sum of slacks, so its solution says
         which groups conflict and by how much.
+    parameters : tuple of str
+        Limit keys of ``env.limits`` (a budget such as ``max_friction_loss_J``)
+        made NLP parameters instead of numbers: the built solver then serves
+        every value of them (a Pareto sweep's ε levels) without a rebuild.
+        Their rows are always on, so the values must be finite.
 
     Notes
     -----
@@ -411,6 +421,11 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     g = ref.gear_ratio
     init = init or {}
     lim, hw = env.limits, env.hardware
+    psyms = {name: ca.SX.sym(name) for name in parameters}
+    for name in psyms:
+        if not hasattr(lim, name):
+            raise ValueError(f"NLP parameter {name!r} is not a key of design.constraints")
+    lim = dataclasses.replace(lim, **psyms) if psyms else lim
     fraction = lim.limit_margin + env.backoff
 
     def scalar(name):
@@ -481,7 +496,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     plate_I = rho_t * 0.25 * dphi * B.running_sum("plate_r4_sum", r_out ** 4, 1e-3)
     plate_I = plate_I - 0.5 * rho_t * math.pi * (0.5 * hw.bore_diameter_m) ** 4
     unbalance = 0.0
-    if math.isfinite(lim.max_shaking_force_N):
+    if cons.is_limited(lim.max_shaking_force_N):
         mx = rho_t / 3.0 * dphi * B.running_sum("plate_r3cos_sum", r_out ** 3 * np.cos(th / g + env.phase_rad), 1e-4)
         my = rho_t / 3.0 * dphi * B.running_sum("plate_r3sin_sum", r_out ** 3 * np.sin(th / g + env.phase_rad), 1e-4)
         unbalance = ca.sqrt(mx * mx + my * my + 1e-12)
@@ -497,7 +512,8 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         B.con(name, expr)
 
     def impose(cst, q, tag=""):
-        L = cons.limit_of(cst, q, lim, fraction)
+        # a parameter arrives tightened (PreparedNLP.solve: the numeric rule, as for a number)
+        L = cons.limit_of(cst, q, lim, 0.0 if _limit_field(cst) in psyms else fraction)
         rows = cst.margin_rows(q, L)
         if cst.equality:
             B.con(cst.name + tag, rows, 0.0, 0.0)
@@ -545,7 +561,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         variances.append(B.running_sum(f"variance_sum{tag}", dw * dw, 10.0) / N if in_constraints
                          else ca.sum1(dw * dw) / N)
         frictions.append(B.running_sum(f"friction_sum{tag}", (Tm - Tc) * h, 0.01)
-                         if math.isfinite(lim.max_friction_loss_J) else h * ca.sum1(Tm - Tc))
+                         if cons.is_limited(lim.max_friction_loss_J) else h * ca.sum1(Tm - Tc))
         omegas.append(omega)
         torques.append((Tm, Tc, eng.T0 + eng.T1 * omega + eng.T2 * omega * omega))
 
@@ -627,8 +643,9 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         out["construction_harmonics_m"] = lift_part["knot_coefficients"]
     out.update({f"variance_{j}": v for j, v in enumerate(variances)})
     out.update({f"friction_loss_{j}": f for j, f in enumerate(frictions)})
-    outputs = ca.Function("outputs", [B.vectors()[0]], list(out.values()), ["x"], list(out))
-    return BuiltNLP(B, obj, outputs, [n for n, _ in slacks], band)
+    pvec = ca.vertcat(*psyms.values()) if psyms else ca.SX(0, 1)
+    outputs = ca.Function("outputs", [B.vectors()[0], pvec], list(out.values()), ["x", "p"], list(out))
+    return BuiltNLP(B, obj, outputs, [n for n, _ in slacks], band, tuple(psyms), pvec)
 
 
 @dataclasses.dataclass
@@ -647,6 +664,10 @@ class BuiltNLP:
         Constraint groups with a slack (feasibility version only).
     band : ndarray
         Retained Fourier coefficient indices of the lift.
+    parameters : tuple of str
+        The limit keys built as NLP parameters, in the order of ``p``.
+    p : casadi.SX
+        Their symbols (empty column when none).
     """
 
     builder: "_Builder"
@@ -654,6 +675,8 @@ class BuiltNLP:
     outputs: object
     slack_groups: list
     band: np.ndarray
+    parameters: tuple = ()
+    p: object = None
 
 
 @dataclasses.dataclass
@@ -667,6 +690,8 @@ class NLPResult:
     g: dict                     # constraint group values
     out: dict                   # derived arrays
     conflicts: dict | None = None   # group → slack needed (infeasible problems)
+    start: "Start | None" = None    # primal–dual start for a neighbour of the same structure
+    attempts: str = "cold"          # "warm": the warm attempt converged; "cold": the cold solve was needed
 
 
 class _Progress(ca.Callback):
@@ -674,7 +699,8 @@ class _Progress(ca.Callback):
 
     def __init__(self, nx, ng, every=10, label="nlp"):
         ca.Callback.__init__(self)
-        self.nx, self.ng, self.every, self.label, self.it = nx, ng, every, label, 0
+        self.nx, self.ng, self.every, self.label, self.it, self.enabled = nx, ng, every, label, 0, True
+        self.cap = None   # stop IPOPT after this many iterations (None: its own max_iter)
         self.construct("progress", {})
 
     def get_n_in(self):
@@ -701,21 +727,38 @@ class _Progress(ca.Callback):
 
     def eval(self, arg):
         import sys
-        if self.it % self.every == 0:
+        if self.enabled and self.it % self.every == 0:
             print(f"  [{self.label}] iteration {self.it:4d}  objective {float(arg[1]):.6g}", file=sys.stderr, flush=True)
         self.it += 1
-        return [0]
+        return [int(self.cap is not None and self.it > self.cap)]  # 1 stops IPOPT (User_Requested_Stop)
+
+
+def _ipopt_options(settings: NLPSettings) -> dict:
+    return {"ipopt.max_iter": settings.max_iter, "ipopt.tol": settings.tol,
+            "ipopt.print_level": settings.print_level, "print_time": False, "ipopt.sb": "yes",
+            "ipopt.mu_strategy": "adaptive", "ipopt.nlp_scaling_method": "gradient-based"}
+
+
+#: IPOPT's warm start (a prepared NLP is solved again from a neighbour's primal and dual
+#: solution): the start's multipliers are used, its point is pushed only 1e-6 inside its bounds,
+#: and the barrier starts small (1e-5) and falls monotonically, since the start is near an
+#: optimum. Measured on gx120_optimal: a discrete candidate's re-solve 17 iterations instead of
+#: 193 (named start, cold options); the 14 ε levels of the friction front 50.6 s of IPOPT in
+#: all, serial, against 86.0 s with the adaptive barrier; the cold continuous solve 50
+#: iterations either way (43 with the cold options). A far neighbour (a coarse front's jumps)
+#: can take thousands of iterations on these options: :class:`PreparedNLP` stops the warm
+#: attempt early and solves cold instead.
+WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-6,
+                      "ipopt.warm_start_mult_bound_push": 1e-6,
+                      "ipopt.mu_strategy": "monotone", "ipopt.mu_init": 1e-5}
 
 
 def solve_built(B, objective, settings: NLPSettings, label="nlp"):
+    """Create IPOPT for a builder (no parameters) and solve it once from the builder's start."""
     x, g, lbx, ubx, x0, lbg, ubg = B.vectors()
-    opts = {"ipopt.max_iter": settings.max_iter, "ipopt.tol": settings.tol,
-            "ipopt.print_level": settings.print_level, "print_time": False, "ipopt.sb": "yes",
-            "ipopt.mu_strategy": "adaptive", "ipopt.nlp_scaling_method": "gradient-based"}
-    cb = None
+    opts = _ipopt_options(settings)
     if settings.progress:
-        cb = _Progress(x.shape[0], g.shape[0], label=label)
-        opts["iteration_callback"] = cb
+        opts["iteration_callback"] = _Progress(x.shape[0], g.shape[0], label=label)
     solver = ca.nlpsol("balancecam", "ipopt", {"x": x, "f": objective, "g": g}, opts)
     t0 = time.perf_counter()
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
@@ -728,19 +771,237 @@ _OK_STATUSES = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
 _INFEASIBLE_STATUSES = {"Infeasible_Problem_Detected", "Restoration_Failed", "Local_Infeasibility"}
 
 
-def _result(B, outputs, sol, stats, seconds, status, conflicts=None):
+def _result(B, outputs, sol, stats, seconds, status, conflicts=None, p=None, key=None):
     xval = np.asarray(sol["x"]).ravel()
-    o = outputs(x=xval)
+    o = outputs(x=xval, p=np.zeros(0) if p is None else p)
     out = {k: np.asarray(v).ravel() if np.asarray(v).size > 1 else float(v) for k, v in o.items()}
+    start = Start(key, np.asarray(sol["x"]).ravel(), np.asarray(sol["lam_x"]).ravel(),
+                  np.asarray(sol["lam_g"]).ravel()) if key is not None else None
     return NLPResult(status=status, solver_status=str(stats.get("return_status")),
                      iterations=int(stats.get("iter_count", 0)), seconds=seconds,
                      objective=float(sol["f"]), x=B.split_x(xval), g=B.split_g(np.asarray(sol["g"]).ravel()),
-                     out=out, conflicts=conflicts)
+                     out=out, conflicts=conflicts, start=start)
+
+
+# ---------------------------------------------------------------------------
+# build once, solve many: the structure key, the prepared solver and its cache
+# ---------------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class Start:
+    """A primal–dual start for a prepared NLP: a solution of the same structure (its scaled vectors).
+
+    Attributes
+    ----------
+    key : str
+        :func:`structure_key` of the NLP that produced it; a start is only used
+        by an NLP with the same key (the same variables and rows in the same order).
+    x, lam_x, lam_g : ndarray
+        Scaled primal point and the bound and row multipliers.
+    """
+
+    key: str
+    x: np.ndarray
+    lam_x: np.ndarray
+    lam_g: np.ndarray
+
+
+def structure_key(scenarios, env: Envelope, variables: dict, settings: NLPSettings, objective: str = "weighted",
+                  parameters: tuple = ()) -> str:
+    """What decides the NLP's expression graph: a hash of everything :func:`build` reads except numbers it only bounds.
+
+    The variables' bounds, fixedness and start values, and the values of the
+    ``parameters`` (limit keys built as NLP parameters), only set ``lbx``,
+    ``ubx``, ``x0`` and ``p``; everything else — the engines, the envelope and
+    its limits, the settings, the objective, each variable's scale reference
+    and the strength band its nominal wire diameter picks — is in the key, so
+    two builds with one key are the same expressions.
+    """
+    import hashlib
+    import pickle
+
+    if isinstance(scenarios, EngineTorque):
+        scenarios = [Scenario(scenarios)]
+    mat = sp.get_material(env.material)
+    band = mat.bands.index(mat.band(variables["wire_diameter_m"].value)) if len(mat.bands) > 1 else 0
+    limits = dataclasses.replace(env.limits, **{name: 0.0 for name in parameters})
+    shape = {name: (v.ref,) for name, v in sorted(variables.items())}
+    settings = dataclasses.replace(settings, progress=False)  # printing is a call option
+    blob = pickle.dumps((list(scenarios), dataclasses.replace(env, limits=limits), shape, band, settings,
+                         objective, tuple(parameters)), protocol=4)
+    return hashlib.sha1(blob).hexdigest()
+
+
+class PreparedNLP:
+    """One built NLP and its IPOPT solvers, solved again for other bounds, starts and parameter values.
+
+    The derivative generation of ``casadi.nlpsol`` is most of a cold solve's
+    cost, so the discrete spring candidates (``d`` and ``Na`` fixed by their
+    bounds), the ε levels of a Pareto sweep (the budget a parameter) and
+    repeated solves of one problem share it. Each call rebuilds the
+    expression graph (cheap) only to read the new bounds and start from the
+    same code that built the first one.
+
+    Two IPOPT configurations, each generated when first needed: ``warm``
+    (:data:`WARM_START_OPTIONS`) is tried first, from a neighbour's
+    primal–dual solution when one of the same structure is given, and is
+    stopped after :attr:`WARM_ITERATIONS`; if it has not converged by then
+    (a far neighbour, a start it cannot use), ``cold`` (IPOPT's defaults:
+    adaptive barrier from 0.1, the usual bound push) solves from the named
+    start with the full iteration budget, which is the solve a fresh build
+    would do.
+    """
+
+    #: Iterations the warm attempt may take. Measured on gx120_optimal: cold starts on the
+    #: warm options converge in 38–67 iterations (the shipped problems), warm re-solves of
+    #: neighbours in 7–60; the far jumps that took 300–3000 go to the cold solver instead.
+    WARM_ITERATIONS = 80
+
+    def __init__(self, scenarios, env: Envelope, variables: dict, settings: NLPSettings,
+                 init: dict | None = None, objective: str = "weighted", parameters: tuple = ()):
+        self.key = structure_key(scenarios, env, variables, settings, objective, parameters)
+        self.scenarios, self.env, self.settings, self.objective = scenarios, env, settings, objective
+        self.parameters = tuple(parameters)
+        self.built = build(scenarios, env, variables, settings, init, objective=objective, parameters=self.parameters)
+        self.solvers, self.callbacks = {}, {}
+        self.setup_seconds = 0.0
+        self.solves = 0
+        self.solver("warm")
+
+    def solver(self, kind: str):
+        """The ``warm`` or ``cold`` IPOPT of this NLP (generated on first use)."""
+        if kind not in self.solvers:
+            x, g, *_ = self.built.builder.vectors()
+            cb = _Progress(x.shape[0], g.shape[0], label="nlp")
+            opts = {**_ipopt_options(self.settings), **(WARM_START_OPTIONS if kind == "warm" else {}),
+                    "iteration_callback": cb}
+            t0 = time.perf_counter()
+            self.solvers[kind] = ca.nlpsol(f"balancecam_{kind}", "ipopt",
+                                           {"x": x, "f": self.built.objective, "g": g, "p": self.built.p}, opts)
+            self.setup_seconds += time.perf_counter() - t0
+            self.callbacks[kind] = cb
+        return self.solvers[kind]
+
+    def solve(self, variables: dict, values: dict | None = None, init: dict | None = None,
+              start: Start | None = None, label: str = "nlp", progress: bool = False) -> NLPResult:
+        """Solve for ``variables``' bounds and the parameters' ``values``, from ``start`` or ``init``.
+
+        Parameters
+        ----------
+        variables : dict of Variable
+            Bounds and values (a fixed variable is held by ``lbx = ubx``).
+        values : dict
+            Each parameter's value (finite), by limit key.
+        init : dict, optional
+            Named start values, as for :func:`build`.
+        start : Start, optional
+            A primal–dual start of the same structure (a neighbour's solution);
+            the warm attempt starts there when its key matches.
+        label, progress : str, bool
+            Print IPOPT's iterations to stderr under ``label``.
+
+        Returns
+        -------
+        NLPResult
+            ``status`` is ``"optimal"`` or ``"not_converged"`` (the caller
+            diagnoses); ``seconds`` and ``iterations`` count both attempts.
+        """
+        values = values or {}
+        missing = [n for n in self.parameters if n not in values]
+        if missing:
+            raise ValueError(f"values for the NLP parameters {missing} are missing")
+        if not all(math.isfinite(float(values[n])) for n in self.parameters):
+            raise ValueError(f"NLP parameters {values} must be finite")
+        # each limit tightened as a number would be (margin + back-off), then handed to the NLP
+        fraction = self.env.limits.limit_margin + self.env.backoff
+        pval = np.array([_tightened(n, float(values[n]), fraction) for n in self.parameters])
+        B = build(self.scenarios, self.env, variables, self.settings, init, objective=self.objective,
+                  parameters=self.parameters).builder
+        x, g, lbx, ubx, x0, lbg, ubg = B.vectors()
+        if x.shape[0] != self.built.builder.vectors()[0].shape[0]:
+            raise RuntimeError("the prepared NLP's structure changed (a build input missing from structure_key)")
+        named = {"x0": x0, "lbx": lbx, "ubx": ubx, "lbg": lbg, "ubg": ubg, "p": pval}
+        warm = dict(named)
+        if start is not None and start.key == self.key:
+            warm.update(x0=np.clip(start.x, lbx, ubx), lam_x0=start.lam_x, lam_g0=start.lam_g)
+        seconds = iterations = 0
+        for kind, args, cap in (("warm", warm, self.WARM_ITERATIONS), ("cold", named, None)):
+            solver = self.solver(kind)
+            cb = self.callbacks[kind]
+            cb.label, cb.it, cb.enabled, cb.cap = f"{label}:{kind}", 0, progress, cap
+            t0 = time.perf_counter()
+            sol = solver(**args)
+            seconds += time.perf_counter() - t0
+            self.solves += 1
+            stats = solver.stats()
+            iterations += int(stats.get("iter_count", 0))
+            gval = np.asarray(sol["g"]).ravel()
+            viol = float(np.max(np.concatenate([[0.0], lbg - gval, gval - ubg])))
+            ok = str(stats.get("return_status")) in _OK_STATUSES and viol <= 1e-6
+            if ok:
+                break
+        res = _result(self.built.builder, self.built.outputs, sol, stats, seconds,
+                      "optimal" if ok else "not_converged", p=pval, key=self.key)
+        return dataclasses.replace(res, iterations=iterations, attempts=kind)
+
+
+def _tightened(field: str, value: float, fraction: float) -> float:
+    """``value`` of the limit ``field`` moved inwards as :func:`balancecam.constraints.tighten` moves a number."""
+    users = [c for c in cons.REGISTRY if _limit_field(c) == field]
+    if len({(c.kind, c.scale) for c in users}) != 1:
+        raise ValueError(f"NLP parameter {field!r} must be the limit of exactly one kind of registry row")
+    return cons.tighten(value, users[0].kind, fraction, users[0].scale)
+
+
+class SolverCache:
+    """The prepared NLPs of this process, by :func:`structure_key` (least recently used dropped first)."""
+
+    def __init__(self, size: int = 4):
+        import collections
+        self.size, self.items = size, collections.OrderedDict()
+        self.hits = self.misses = 0
+
+    def get(self, scenarios, env, variables, settings, init=None, objective="weighted", parameters=()):
+        key = structure_key(scenarios, env, variables, settings, objective, parameters)
+        if key in self.items:
+            self.items.move_to_end(key)
+            self.hits += 1
+            return self.items[key]
+        self.misses += 1
+        prepared = PreparedNLP(scenarios, env, variables, settings, init, objective, parameters)
+        if self.size <= 0:
+            return prepared
+        self.items[key] = prepared
+        while len(self.items) > self.size:
+            self.items.popitem(last=False)
+        return prepared
+
+    def clear(self):
+        self.items.clear()
+
+
+#: The process's solver cache (worker processes of a sweep each have their own).
+SOLVERS = SolverCache()
 
 
 def solve(scenarios, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
-          init: dict | None = None, label: str = "nlp", objective: str = "weighted") -> NLPResult:
+          init: dict | None = None, label: str = "nlp", objective: str = "weighted",
+          parameters: dict | None = None, start: Start | None = None,
+          cache: SolverCache | None = None) -> NLPResult:
     """Solve the design NLP; on failure, diagnose with the slack-relaxed NLP.
+
+    Parameters
+    ----------
+    parameters : dict, optional
+        Limit keys built as NLP parameters with their values (a Pareto
+        sweep's ε budget): every value shares one solver. The envelope's own
+        value of such a key is not used.
+    start : Start, optional
+        A primal–dual start (a neighbour's ``NLPResult.start``), used when the
+        structure matches.
+    cache : SolverCache, optional
+        Where the prepared solver is looked up and kept (default: this
+        process's :data:`SOLVERS`; ``SolverCache(0)`` keeps nothing).
 
     Returns
     -------
@@ -751,23 +1012,21 @@ def solve(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         (``conflicts`` lists the groups and the slack each needs, in the
         group's scaled units); ``"failed"`` otherwise, with IPOPT's status.
     """
-    built = build(scenarios, env, variables, settings, init, objective=objective)
-    B, obj, outputs = built.builder, built.objective, built.outputs
-    sol, stats, seconds = solve_built(B, obj, settings, label)
-    status_txt = str(stats.get("return_status"))
-    gval = np.asarray(sol["g"]).ravel()
-    _, _, _, _, _, lbg, ubg = B.vectors()
-    viol = float(np.max(np.concatenate([[0.0], lbg - gval, gval - ubg])))
-    if status_txt in _OK_STATUSES and viol <= 1e-6:
-        return _result(B, outputs, sol, stats, seconds, "optimal")
-    # diagnose: same constraints with one slack per inequality group
-    fb = build(scenarios, env, variables, settings, init, slack=True, objective=objective)
-    Bs, objs, names = fb.builder, fb.objective, fb.slack_groups
+    parameters = dict(parameters or {})
+    names = tuple(sorted(parameters))
+    prepared = (SOLVERS if cache is None else cache).get(scenarios, env, variables, settings, init, objective, names)
+    res = prepared.solve(variables, parameters, init=init, start=start, label=label, progress=settings.progress)
+    if res.status == "optimal":
+        return res
+    # diagnose: same constraints with one slack per inequality group (the parameters as numbers)
+    env_p = dataclasses.replace(env, limits=dataclasses.replace(env.limits, **parameters)) if parameters else env
+    fb = build(scenarios, env_p, variables, settings, init, slack=True, objective=objective)
+    Bs, objs, groups = fb.builder, fb.objective, fb.slack_groups
     sol_s, stats_s, sec_s = solve_built(Bs, objs, dataclasses.replace(settings, max_iter=max(settings.max_iter, 500)),
                                         label + ":feasibility")
     xs = Bs.split_x(np.asarray(sol_s["x"]).ravel())
-    conflicts = {n: float(xs[f"slack_{n}"][0]) for n in names if xs[f"slack_{n}"][0] > 1e-6}
+    conflicts = {n: float(xs[f"slack_{n}"][0]) for n in groups if xs[f"slack_{n}"][0] > 1e-6}
     feas_ok = str(stats_s.get("return_status")) in _OK_STATUSES
-    if feas_ok and conflicts:
-        return _result(B, outputs, sol, stats, seconds + sec_s, "infeasible", conflicts)
-    return _result(B, outputs, sol, stats, seconds + sec_s, "failed", conflicts or None)
+    status = "infeasible" if feas_ok and conflicts else "failed"
+    return dataclasses.replace(res, status=status, seconds=res.seconds + sec_s, conflicts=conflicts or None,
+                               start=None)

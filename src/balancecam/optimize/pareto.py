@@ -150,17 +150,6 @@ def epsilon_levels(floor: float, anchor: float, points: int) -> np.ndarray:
     return floor + j * (anchor - floor) / points
 
 
-def warm_start_of(nlp_x: dict, mech) -> dict:
-    """Start values for the next NLP from a solved point (``init`` of ``solve_problem``)."""
-    from .nlp import SCALAR_VARIABLES
-
-    init = {name: float(nlp_x[name][0]) for name in SCALAR_VARIABLES}
-    init["lift_nodes"] = np.asarray(mech.lift.node_values, dtype=float)
-    init["omega_dev_rad_s"] = np.asarray(nlp_x["omega_dev_rad_s"], dtype=float)
-    init["load_torque_Nm"] = float(nlp_x["load_torque_Nm"][0])
-    return init
-
-
 # ---------------------------------------------------------------------------
 # one point (runs in a worker process: takes and returns picklable values)
 # ---------------------------------------------------------------------------
@@ -214,7 +203,7 @@ def problem_from_payload(payload: dict):
 
 
 def solve_point(problem, objective_name: str, epsilon: float | None, init: dict | None = None,
-                files: bool = True, html: bool = True) -> dict:
+                files: bool = True, html: bool = True, keep: bool = False) -> dict:
     """Solve one point of the front and return its row, warm start and design files.
 
     Parameters
@@ -226,11 +215,15 @@ def solve_point(problem, objective_name: str, epsilon: float | None, init: dict 
     epsilon : float or None
         The ε level [objective unit]; ``None`` is the unconstrained anchor.
     init : dict, optional
-        NLP start values (:func:`warm_start_of` of a neighbour).
+        NLP start values (:func:`balancecam.optimize.solve.neighbour_start` of a neighbour).
     files : bool
         Write the design folder (solve format, plus report) and return its files.
     html : bool
         Include ``report.html`` (plots embedded) in the files.
+    keep : bool
+        Return the design itself (``design``: problem, mechanism, evaluation,
+        record) so :func:`design_files` can write its folder later (the knee,
+        known only after the sweep).
 
     Returns
     -------
@@ -243,14 +236,13 @@ def solve_point(problem, objective_name: str, epsilon: float | None, init: dict 
         ``files`` {name: bytes}.
     """
     from ..commands.solve import solve_and_record
-    from ..output import write_json
-    from ..record import write_design
-    from ..report import write_report
+    from .solve import neighbour_start
 
     if isinstance(problem, dict):
         problem = problem_from_payload(problem)
     obj = OBJECTIVES[objective_name]
-    overrides = None if epsilon is None else {obj.override: float(epsilon)}
+    # the anchor with an infinite budget: the same NLP as the ε points (a parameter), row off in the check
+    overrides = {obj.override: math.inf if epsilon is None else float(epsilon)}
     t0 = time.perf_counter()
     outcome, record = solve_and_record(problem, progress=False, init=init, overrides=overrides)
     retried = False
@@ -266,18 +258,42 @@ def solve_point(problem, objective_name: str, epsilon: float | None, init: dict 
               "seconds": seconds, "iterations": outcome.nlp.iterations, "retried": retried,
               "feasible": bool(ok and record.get("all_constraints_satisfied")),
               "values": point_values(outcome.mechanism, outcome.evaluation) if ok else {},
-              "init": warm_start_of(outcome.nlp.x, outcome.mechanism) if ok else None,
-              "conflicts": outcome.nlp.conflicts, "files": {}}
+              "init": neighbour_start(outcome) if ok else None,
+              "conflicts": outcome.nlp.conflicts, "files": {}, "design": None}
+    design = (problem, outcome.mechanism if ok else None, outcome.evaluation if ok else None, record)
     if files:
-        with tempfile.TemporaryDirectory(prefix="balancecam-point-") as tmp:
-            tmp = Path(tmp)
-            if ok:
-                write_design(tmp, problem, outcome.mechanism, outcome.evaluation, record)
-            else:
-                write_json(tmp / "design.json", record)
-            write_report(tmp, html=html)
-            result["files"] = {p.name: p.read_bytes() for p in sorted(tmp.iterdir()) if p.is_file()}
+        result["files"] = design_files(design, html)
+    elif keep:  # the problem as its payload: a worker's result is pickled
+        result["design"] = (problem_payload(problem),) + design[1:]
     return result
+
+
+def design_files(design, html: bool = True) -> dict:
+    """A point's design folder (the solve format plus its report) as {file name: bytes}.
+
+    Parameters
+    ----------
+    design : tuple
+        (problem or its :func:`problem_payload`, mechanism or None, evaluation
+        or None, record), as :func:`solve_point` keeps it.
+    html : bool
+        Include ``report.html``.
+    """
+    from ..output import write_json
+    from ..record import write_design
+    from ..report import write_report
+
+    problem, mechanism, evaluation, record = design
+    if isinstance(problem, dict):
+        problem = problem_from_payload(problem)
+    with tempfile.TemporaryDirectory(prefix="balancecam-point-") as tmp:
+        tmp = Path(tmp)
+        if mechanism is not None:
+            write_design(tmp, problem, mechanism, evaluation, record)
+        else:
+            write_json(tmp / "design.json", record)
+        write_report(tmp, html=html)
+        return {p.name: p.read_bytes() for p in sorted(tmp.iterdir()) if p.is_file()}
 
 
 # ---------------------------------------------------------------------------
@@ -410,7 +426,7 @@ def _executor(workers: int, scheduler: str | None):
 
 
 def _run_round(executor, tasks, progress: Progress) -> list:
-    """Solve a list of (problem, objective, ε, init, files, html) tasks; results in task order."""
+    """Solve a list of (problem, objective, ε, init, files, html, keep) tasks; results in task order."""
     if executor is None:
         out = []
         for t in tasks:
@@ -430,7 +446,7 @@ def _run_round(executor, tasks, progress: Progress) -> list:
 
 
 def sweep(problem, *, objective: str = "friction", points: int = 15, workers: int | None = None,
-          scheduler: str | None = None, start: str = "nearest", files: bool = True, html: str = "all",
+          scheduler: str | None = None, start: str = "nearest", designs: str = "knee", html: str = "all",
           stream=None) -> ParetoResult:
     """Sweep the front of residual speed std against ``objective`` (ε-constraint).
 
@@ -450,11 +466,13 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
     start : str
         ``nearest`` (warm start from the nearest solved point) or ``bound``
         (each point from the convex-relaxation start).
-    files : bool
-        Return each point's design folder files.
+    designs : str
+        ``knee`` (default) | ``all`` | ``none``: which points come with their
+        design folder files (cut files, drawing, plots, report). ``knee``
+        writes the knee's after the sweep, from the design its worker kept
+        (the smoothest feasible point's when the front is too short for a knee).
     html : str
-        ``all`` | ``knee`` | ``none``: which points get a ``report.html`` (the
-        knee's is written by the caller after the sweep when ``knee``).
+        ``all`` | ``knee`` | ``none``: which of those points get a ``report.html``.
     stream : file, optional
         Progress output (default stderr).
 
@@ -471,6 +489,11 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
         raise UserError(f"--points: need at least 2, got {points}")
     if workers is not None and workers < 1:
         raise UserError(f"--workers: must be ≥ 1, got {workers}")
+    if designs not in ("all", "knee", "none"):
+        raise UserError(f"--designs: {designs!r} is not one of all, knee, none")
+    if html not in ("all", "knee", "none"):
+        raise UserError(f"--html: {html!r} is not one of all, knee, none")
+    files, keep = designs == "all", designs == "knee"
     floor = objective_floor(problem, obj)
     progress = Progress(points, f"pareto {problem.name}", stream=stream)
     t0 = time.perf_counter()
@@ -478,28 +501,44 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
     want_html = html == "all"
     sent = problem if executor is None else problem_payload(problem)
     try:
-        (anchor,) = _run_round(executor, [(sent, obj.name, None, None, files, want_html)], progress)
+        (anchor,) = _run_round(executor, [(sent, obj.name, None, None, files, want_html, keep)], progress)
         if anchor["status"] != "optimal":
             raise UserError(f"{problem.name}: the unconstrained design is {anchor['status']} "
                             f"({anchor['solver_status']}); solve it first (balancecam solve)")
         levels = epsilon_levels(floor, anchor["values"][obj.column], points)
         solved = [(anchor["values"][obj.column], anchor)]
         results = {None: anchor}
+
+        def task(eps):
+            init = None
+            if start == "nearest":
+                near = min((s for s in solved if s[1]["init"] is not None), key=lambda s: abs(s[0] - eps),
+                           default=None)
+                init = near[1]["init"] if near else None
+            return (sent, obj.name, float(eps), init, files, want_html, keep)
+
+        def finish(eps, r):
+            results[float(eps)] = r
+            progress.update(finished=1, failed=int(not r["feasible"]))
+            if r["status"] == "optimal":
+                solved.append((r["values"][obj.column], r))
+
+        # largest budget first; a worker that finishes takes the next level at once, started from
+        # the nearest point solved by then (no round waits for its slowest point)
         pending = list(levels[::-1])
-        while pending:
-            batch, pending = pending[:k], pending[k:]
-            tasks = []
-            for eps in batch:
-                init = None
-                if start == "nearest":
-                    near = min((s for s in solved if s[1]["init"] is not None), key=lambda s: abs(s[0] - eps),
-                               default=None)
-                    init = near[1]["init"] if near else None
-                tasks.append((sent, obj.name, float(eps), init, files, want_html))
-            for eps, r in zip(batch, _run_round(executor, tasks, progress)):
-                results[float(eps)] = r
-                if r["status"] == "optimal":
-                    solved.append((r["values"][obj.column], r))
+        if executor is None:
+            for eps in pending:
+                progress.update(started=1)
+                finish(eps, solve_point(*task(eps)))
+        else:
+            running = {}
+            while pending or running:
+                while pending and len(running) < k:
+                    eps = pending.pop(0)
+                    running[executor.submit(solve_point, *task(eps))] = eps
+                    progress.update(started=1)
+                done = next(cf.as_completed(running))
+                finish(running.pop(done), done.result())
     finally:
         close()
     wall = time.perf_counter() - t0
@@ -514,10 +553,16 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
     front_idx.sort(key=lambda i: x[i])
     kf = knee_index(x[front_idx], y[front_idx]) if front_idx else None
     knee = front_idx[kf] if kf is not None else None
+    # the folder --designs knee writes: the knee, or the smoothest feasible point of a front too
+    # short to have one
+    shown = knee if knee is not None else min(front_idx, key=lambda i: y[i], default=None)
     for i, p in enumerate(pts):
         p["dominated"] = bool(dom[i])
         p["on_front"] = i in front_idx
         p["knee"] = i == knee
+        kept = p.pop("design", None)
+        if i == shown and kept is not None:
+            p["files"] = design_files(kept, html != "none")
     return ParetoResult(obj, pts, knee, floor, wall, k, start)
 
 

@@ -132,6 +132,13 @@ def envelope(problem, gear_ratio: float, operating_rpm=None) -> Envelope:
         range_omega_rad_s=range_omegas(problem, operating_rpm), backoff=problem.design.solver.constraint_backoff)
 
 
+#: Limit keys a sweep varies (the Pareto objectives' budgets): NLP parameters, not rebuilt per
+#: value. An override of ``inf`` (the sweep's unconstrained anchor) switches the check's row off
+#: and gives the NLP the value here, far beyond any design, so the anchor shares the ε points'
+#: structure and they start from its primal–dual solution.
+PARAMETER_KEYS = {"max_friction_loss_J": 1e3, "max_spring_mass_kg": 1e3, "max_outer_radius_m": 10.0}
+
+
 def with_overrides(env: Envelope, overrides: dict | None) -> Envelope:
     """The envelope with limit overrides (Pareto ε levels), applied to its fields and its registry limits."""
     if not overrides:
@@ -139,8 +146,29 @@ def with_overrides(env: Envelope, overrides: dict | None) -> Envelope:
     return dataclasses.replace(env, **overrides, limits=dataclasses.replace(env.limits, **overrides))
 
 
+_BOUNDS: dict = {}
+
+
 def bound_for(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings, omega_max: float) -> BoundResult:
-    """The convex relaxation over the variable box (see :mod:`.bound`)."""
+    """The convex relaxation over the variable box (see :mod:`.bound`).
+
+    Kept per process by its inputs: the discrete candidates hold ``d`` and
+    ``Na`` inside the same box, so their bound is the continuous problem's.
+    """
+    import hashlib
+    import pickle
+
+    box = {name: (v.lower, v.upper) for name, v in sorted(variables.items())}  # the bound reads the box only
+    key = hashlib.sha1(pickle.dumps((engine, env, box, settings.lift_lower_m, settings.lift_upper_m, omega_max),
+                                    protocol=4)).hexdigest()
+    if key not in _BOUNDS:
+        if len(_BOUNDS) > 16:
+            _BOUNDS.clear()
+        _BOUNDS[key] = _bound(engine, env, variables, settings, omega_max)
+    return _BOUNDS[key]
+
+
+def _bound(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings, omega_max: float) -> BoundResult:
     v = variables
     cap, f_max = spring_energy_capacity(env.material, (v["wire_diameter_m"].lower, v["wire_diameter_m"].upper),
                                         (v["mean_diameter_m"].lower, v["mean_diameter_m"].upper),
@@ -179,6 +207,25 @@ def warm_start(bound: BoundResult, engine: EngineTorque, env: Envelope, variable
     I = engine.inertia_kg_m2 + env.added_inertia_kg_m2
     dw = bound.kinetic_energy_J / (I * engine.omega_mean_rad_s)
     return {"lift_nodes": nodes, "omega_dev_rad_s": dw - dw.mean()}
+
+
+def neighbour_start(outcome) -> dict:
+    """``init`` for :func:`solve_problem` from a solved neighbour (discrete candidates, sweep points).
+
+    Named values (every scalar variable, the lift nodes, each scenario's speed
+    deviation) for any NLP, and under ``nlp_start`` the neighbour's primal–dual
+    solution, which an NLP of the same structure starts from instead.
+    """
+    from .nlp import SCALAR_VARIABLES
+
+    x = outcome.nlp.x
+    init = {name: float(x[name][0]) for name in SCALAR_VARIABLES}
+    init["lift_nodes"] = np.asarray(outcome.mechanism.lift.node_values, dtype=float)
+    devs = [np.asarray(x[k], dtype=float) for k in sorted((k for k in x if k.startswith("omega_dev_rad_s")),
+                                                           key=lambda k: int(k.rsplit("_", 1)[-1]) if k[-1].isdigit() else 0)]
+    init["omega_dev_rad_s"] = devs if len(devs) > 1 else devs[0]
+    init["nlp_start"] = outcome.nlp.start
+    return init
 
 
 def operating_points(problem, step_deg: float) -> list[tuple[str, float, object]]:
@@ -254,9 +301,11 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
     progress : bool
         Print solver iterations to stderr.
     init : dict, optional
-        Start values (``lift_nodes``, scalar variables by name, ``omega_dev_rad_s``), e.g. along a sweep.
+        Start values (``lift_nodes``, scalar variables by name, ``omega_dev_rad_s``, and a
+        primal–dual ``nlp_start``: :func:`neighbour_start`), e.g. along a sweep.
     overrides : dict, optional
-        ``{"max_friction_loss_J": ε}`` and similar envelope overrides (Pareto sweeps).
+        ``{"max_friction_loss_J": ε}`` and similar envelope overrides (Pareto sweeps); the
+        budgets of :data:`PARAMETER_KEYS` are NLP parameters (``inf``: no budget).
 
     Notes
     -----
@@ -274,7 +323,12 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
     cycle = points[0][2]
     phases = phase_errors(problem, cycle.gear_ratio)
     eng = nlp_engine(cycle, design.solver.grid_step_deg)
-    env = with_overrides(envelope(problem, cycle.gear_ratio, [c.speed_rpm for _, _, c in points]), overrides)
+    base = envelope(problem, cycle.gear_ratio, [c.speed_rpm for _, _, c in points])
+    env = with_overrides(base, overrides)
+    # budgets (the Pareto ε levels) enter the NLP as parameters: one solver serves every level
+    params = {k: float(v) if math.isfinite(v) else PARAMETER_KEYS[k] for k, v in (overrides or {}).items()
+              if k in PARAMETER_KEYS}
+    env_nlp = with_overrides(base, {k: v for k, v in (overrides or {}).items() if k not in params})
     variables = design_variables(problem)
     settings = nlp_settings(design, cycle.gear_ratio, progress)
     scen, bounds = [], []
@@ -292,8 +346,8 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
     start = init or warm_start(bnd, eng, env, variables, settings)
     log(f"[{problem.name}] NLP: {len(scen)} scenario(s) x {eng.theta_rad.size} crank points, "
         f"{settings.nodes} lift nodes (IPOPT) ...")
-    res = nlp_solve(scen, env, variables, settings, init=start,
-                    label=problem.name, objective=design.robust.objective)
+    res = nlp_solve(scen, env_nlp, variables, settings, init=start, label=problem.name,
+                    objective=design.robust.objective, parameters=params, start=(init or {}).get("nlp_start"))
     log(f"[{problem.name}] IPOPT: {res.solver_status} after {res.iterations} iterations, {res.seconds:.1f} s")
     mech = ev = None
     ev_index = 0

@@ -1,0 +1,97 @@
+"""Build once, solve many: the prepared NLP gives the designs a fresh build gives.
+
+The reference in each test is the same NLP built and solved from scratch
+(``SolverCache(0)`` keeps nothing; a number instead of a parameter), so the
+tolerance is IPOPT's own convergence (tol 1e-8 on the scaled problem): two
+solves of one NLP from different starts agree to about 1e-6 relative in the
+objective, and a design variable to 1e-4 relative where the optimum is flat.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from balancecam.optimize import nlp
+from balancecam.optimize import solve as solve_mod
+from balancecam.optimize.discrete import fixed_problem
+from balancecam.optimize.solve import design_variables, envelope, neighbour_start, nlp_engine, nlp_settings, \
+    operating_points, solve_problem
+from test_optimize import small_problem
+
+
+def _inputs(problem):
+    cyc = operating_points(problem, problem.design.solver.verify_step_deg)[0][2]
+    eng = nlp_engine(cyc, problem.design.solver.grid_step_deg)
+    return eng, envelope(problem, cyc.gear_ratio), design_variables(problem), nlp_settings(problem.design, 2.0, False)
+
+
+def test_structure_key_ignores_bounds_starts_and_parameter_values_only():
+    p = small_problem()
+    eng, env, var, st = _inputs(p)
+    key = nlp.structure_key(eng, env, var, st)
+    held = dict(var, wire_diameter_m=dataclasses.replace(var["wire_diameter_m"], fixed=True, value=0.009))
+    assert nlp.structure_key(eng, env, held, st) == key                 # d held by its bounds: same NLP
+    tighter = dataclasses.replace(env, limits=dataclasses.replace(env.limits, max_pressure_angle_deg=25.0))
+    assert nlp.structure_key(eng, tighter, var, st) != key              # a limit is a number in the rows
+    assert nlp.structure_key(eng, env, var, dataclasses.replace(st, nodes=24)) != key
+    rescaled = dict(var, preload_N=dataclasses.replace(var["preload_N"], ref=10.0))
+    assert nlp.structure_key(eng, env, rescaled, st) != key             # the scale multiplies the symbol
+    budget = lambda e: dataclasses.replace(env, limits=dataclasses.replace(env.limits, max_friction_loss_J=e))
+    pk = nlp.structure_key(eng, budget(1.0), var, st, parameters=("max_friction_loss_J",))
+    assert nlp.structure_key(eng, budget(2.0), var, st, parameters=("max_friction_loss_J",)) == pk
+    assert nlp.structure_key(eng, budget(1.0), var, st) != nlp.structure_key(eng, budget(2.0), var, st)
+
+
+@pytest.fixture(scope="module")
+def continuous():
+    return solve_problem(small_problem(), progress=False)
+
+
+def test_warm_prepared_candidate_equals_a_fresh_cold_solve(continuous, monkeypatch):
+    # a buyable-spring candidate (d, Na held) re-solved on the continuous solve's prepared NLP from its
+    # primal-dual solution, against the same candidate built and solved from the named start alone
+    q = fixed_problem(small_problem(), 0.009, 7.0)
+    hits = nlp.SOLVERS.hits
+    warm = solve_problem(q, progress=False, init=neighbour_start(continuous))
+    assert nlp.SOLVERS.hits == hits + 1 and warm.nlp.start is not None
+    fresh_cache = nlp.SolverCache(0)
+    real = nlp.solve
+    monkeypatch.setattr(solve_mod, "nlp_solve", lambda *a, **k: real(*a, **{**k, "cache": fresh_cache, "start": None}))
+    cold = solve_problem(q, progress=False, init={k: v for k, v in neighbour_start(continuous).items()
+                                                  if k != "nlp_start"})
+    assert fresh_cache.misses == 1 and not fresh_cache.items
+    assert warm.status == cold.status == "optimal"
+    assert warm.nlp.iterations < cold.nlp.iterations
+    np.testing.assert_allclose(warm.nlp.objective, cold.nlp.objective, rtol=1e-6)
+    for key in ("mean_diameter_m", "preload_N"):  # (the free length moves 0.1 %: the objective is flat in it)
+        np.testing.assert_allclose(warm.nlp.x[key], cold.nlp.x[key], rtol=1e-4)
+    np.testing.assert_allclose(warm.evaluation.metrics["residual_velocity_std_rad_s"],
+                               cold.evaluation.metrics["residual_velocity_std_rad_s"], rtol=1e-5)
+
+
+def test_budget_as_parameter_equals_budget_as_number(continuous, monkeypatch):
+    # the Pareto ε budget as an NLP parameter (tightened by the numeric rule before it is handed
+    # over) gives the design of the NLP with the number written into its row
+    eps = 0.5 * continuous.evaluation.metrics["friction_loss_J_per_cycle"]
+    p = small_problem()
+    as_parameter = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps},
+                                 init=neighbour_start(continuous))
+    monkeypatch.setattr(solve_mod, "PARAMETER_KEYS", {})
+    as_number = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps})
+    assert as_parameter.status == as_number.status == "optimal"
+    np.testing.assert_allclose(as_parameter.nlp.objective, as_number.nlp.objective, rtol=1e-6)
+    f_par = as_parameter.nlp.out["friction_loss_J_per_cycle"]
+    np.testing.assert_allclose(f_par, as_number.nlp.out["friction_loss_J_per_cycle"], rtol=1e-6)
+    # the budget binds at ε less margin and back-off (2 % of 1 J, the row's scale)
+    fraction = p.design.constraints.limit_margin + p.design.solver.constraint_backoff
+    np.testing.assert_allclose(f_par, eps - fraction * max(eps, 1.0), rtol=1e-6)
+
+
+def test_unconstrained_anchor_is_the_unbudgeted_design(continuous):
+    # an infinite budget (the sweep's anchor) is a parameter far beyond any design: the continuous optimum
+    anchor = solve_problem(small_problem(), progress=False, overrides={"max_friction_loss_J": math.inf})
+    assert anchor.status == "optimal"
+    np.testing.assert_allclose(anchor.nlp.objective, continuous.nlp.objective, rtol=1e-6)
+    assert "max_friction_loss_J" not in anchor.evaluation.constraints  # the check holds no budget row
