@@ -29,7 +29,7 @@ def test_parse_speeds():
 @pytest.fixture(scope="module")
 def solved_folder(tmp_path_factory):
     """A continuous solve of the coarse problem written as a design folder."""
-    from balancecam.commands.solve import solve_and_record
+    from balancecam.pipeline import solve_and_record
     from balancecam.record import write_design
 
     problem = small_problem()

@@ -116,7 +116,7 @@ def test_speed_signature_finds_the_same_phase():
 
 
 def test_torque_file_is_accepted_by_the_engine_csv_source():
-    from balancecam.engine.model import read_torque_csv
+    from balancecam.engine.config import read_torque_csv
 
     ang, tq = read_torque_csv(HERE / "gx120_measured_torque.csv", 720.0)
     assert ang.size == 144 and abs(tq.mean()) < 1e-6 * np.abs(tq).max()   # net torque: zero mean

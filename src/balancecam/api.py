@@ -113,7 +113,7 @@ class Design:
         pathlib.Path
             The folder written.
         """
-        from .commands.solve import write_discrete_csv
+        from .pipeline import write_discrete_csv
         from .output import result_dir, write_json
         from .record import write_design
         from .report import write_report
@@ -150,7 +150,7 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     -------
     Design
     """
-    from .commands.solve import discrete_design, solve_and_record
+    from .pipeline import discrete_design, solve_and_record
     from .problem import load_problem
     from .record import phase_record
 
@@ -182,7 +182,7 @@ def buyable_spring(problem, design: Design, *, progress: bool = False, workers: 
         The chosen candidate, or the continuous design with the candidate
         table when none meets every constraint (``design.search.best is None``).
     """
-    from .commands.solve import discrete_design
+    from .pipeline import discrete_design
 
     outcome, record, search = discrete_design(problem, design.outcome, dict(design.record), progress=progress,
                                               workers=workers)

@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, cam
-from .errors import UserError
+from .errors import ExportCheckError, UserError
 
 #: ISO 216 A sheets, landscape (width, height) [mm].
 SHEETS = (("A4", 297.0, 210.0), ("A3", 420.0, 297.0), ("A2", 594.0, 420.0), ("A1", 841.0, 594.0),
@@ -428,7 +428,6 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
 
 def verify_pdf(path):
     """A written PDF reads back as one: ``%PDF-`` header, ``%%EOF`` trailer, one page."""
-    from .export import ExportCheckError
 
     data = Path(path).read_bytes()
     if not data.startswith(b"%PDF-") or b"%%EOF" not in data[-1024:]:

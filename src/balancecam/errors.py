@@ -19,6 +19,10 @@ class ProblemError(UserError):
         super().__init__(f"{path}: {message}" if path else message)
 
 
+class ExportCheckError(UserError):
+    """A written cut file that does not read back as written (the run fails, nothing is kept)."""
+
+
 def warn(message: str) -> None:
     """A plausibility warning: one line on stderr, the run goes on."""
     print(f"balancecam: warning: {message}", file=sys.stderr)

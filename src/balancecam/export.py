@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from . import cam
-from .errors import UserError
+from .errors import ExportCheckError, UserError
 from .output import write_csv
 
 # DIN 6885-1 (parallel keys, normal form): shaft diameter range [mm] ->
@@ -548,10 +548,6 @@ def profile_table(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0, 
 # ---------------------------------------------------------------------------
 # every written file passes its reader
 # ---------------------------------------------------------------------------
-
-
-class ExportCheckError(UserError):
-    """A written cut file that does not read back as written (the run fails, nothing is kept)."""
 
 
 def verify_dxf(path, drawing):

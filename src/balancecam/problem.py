@@ -183,3 +183,52 @@ if __name__ == "__main__":  # pragma: no cover
     else:
         print("usage: python -m balancecam.problem --reference", file=sys.stderr)
         sys.exit(2)
+
+
+# ---------------------------------------------------------------------------
+# a problem for another process
+# ---------------------------------------------------------------------------
+
+def _field_default(f):
+    if f.default is not dataclasses.MISSING:
+        return f.default
+    if f.default_factory is not dataclasses.MISSING:
+        return f.default_factory()
+    return dataclasses.MISSING
+
+
+def _table_of(section):
+    """A config dataclass back to its TOML table; fields at their default are left out."""
+    if dataclasses.is_dataclass(section):
+        out = {}
+        for f in dataclasses.fields(section):
+            v = getattr(section, f.name)
+            if dataclasses.is_dataclass(v) or v != _field_default(f):
+                out[f.name] = _table_of(v)
+        return out
+    if isinstance(section, tuple):
+        return [_table_of(v) for v in section]
+    return section
+
+
+def problem_payload(problem) -> dict:
+    """A picklable form of a :class:`~balancecam.problem.Problem` (for worker processes and dask).
+
+    Some config classes are built with :func:`dataclasses.make_dataclass` and
+    cannot be pickled by reference, so the problem travels as its TOML tables
+    (defaults left out: they include inf and None, which TOML cannot hold) and
+    is validated again on the worker by :func:`problem_from_payload`. The round
+    trip is checked here, so a problem that would not survive it is refused.
+    """
+    data = {"name": problem.name, "description": problem.description,
+            **{k: _table_of(v) for k, v in problem.sections.items()}}
+    payload = {"data": data, "name": problem.name, "path": None if problem.path is None else str(problem.path)}
+    if problem_from_payload(payload) != problem:
+        raise UserError(f"{problem.name}: the problem does not survive the round trip to a worker process")
+    return payload
+
+
+def problem_from_payload(payload: dict):
+    """Inverse of :func:`problem_payload`."""
+    path = payload["path"]
+    return problem_from_dict(payload["data"], name=payload["name"], path=None if path is None else Path(path))

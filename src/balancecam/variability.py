@@ -35,6 +35,7 @@ import numpy as np
 
 from .dynamics import cumulative_work
 from .errors import UserError
+from .instrument import measurement_chain
 
 
 @dataclasses.dataclass(frozen=True)
@@ -248,7 +249,7 @@ def variability_statistics(omega_cycles, omega_periodic, spec: VariabilitySpec, 
         Periodic solution of the same engine + mechanism with no variability.
     spec : VariabilitySpec
     chain, inertia_kg_m2, theta_rad : optional
-        A :class:`balancecam.bench.Chain` to apply (tooth mean, sampling) to
+        A :class:`balancecam.instrument.Chain` to apply (tooth mean, sampling) to
         every profile; the floor is not added here.
 
     Returns
@@ -266,7 +267,6 @@ def variability_statistics(omega_cycles, omega_periodic, spec: VariabilitySpec, 
     W = np.asarray(omega_cycles, float)
     P = np.asarray(omega_periodic, float)
     if chain is not None:
-        from .bench import measurement_chain
         prof = lambda w: measurement_chain(theta_rad, w, dataclasses.replace(chain, floor_std_rad_s=0.0),
                                            inertia_kg_m2)["omega_samples"]
         W = np.array([prof(w) for w in W])

@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 
-from ..cam import equivalent_points
-from ..optimize.lift import ConstructionLift
 
 
 def register(subparsers):
@@ -24,71 +21,6 @@ def register(subparsers):
     p.add_argument("--continuous", action="store_true",
                    help="export the continuous optimum (no search for a buyable wire size and coil count)")
     p.set_defaults(func=run)
-
-
-def solve_and_record(problem, *, progress=True, init=None, overrides=None):
-    """Run the pipeline and build the design record (shared with ``pareto``)."""
-    from ..optimize.solve import solve_problem
-
-    out = solve_problem(problem, progress=progress, init=init, overrides=overrides)
-    return out, record_of(problem, out)
-
-
-def record_of(problem, out):
-    """The design.json dict of a solved :class:`~balancecam.optimize.solve.SolveOutcome`."""
-    from ..record import design_record
-
-    res = out.nlp
-    solver = {"name": "ipopt (casadi)", "status": res.solver_status, "iterations": res.iterations,
-              "seconds": res.seconds, "objective": res.objective,
-              "nlp_grid_points": int(out.engine_nlp.theta_rad.size), "lift_nodes": out.settings.nodes}
-    bound = {"lower_bound_velocity_std_rad_s": out.bound.lower_bound_velocity_std_rad_s,
-             "status": out.bound.status, "spring_energy_capacity_J": out.bound.energy_capacity_J,
-             "spring_energy_rate_limit_J_per_rad": out.bound.energy_rate_limit_J_per_rad,
-             "omega_max_rad_s": out.bound.omega_max_rad_s, "seconds": out.bound.seconds}
-    if out.status != "optimal":
-        record = {"problem": problem.name, "status": out.status, "solver": solver, "bound": bound,
-                  "conflicts": res.conflicts,
-                  "message": ("the constraints cannot all hold: the slack-relaxed problem needs the slack listed "
-                              "under 'conflicts' on each group (in the group's row units: 1 is the size of the limit itself)"
-                              if out.status == "infeasible" else f"IPOPT did not converge: {res.solver_status}")}
-        return record
-    x = res.x
-    window = float(x["smoothing_window_deg"][0])
-    variables = {name: float(x[name][0]) for name in ("smoothing_window_deg", "wire_diameter_m", "mean_diameter_m",
-                                                      "active_coils", "free_length_m", "preload_N", "base_radius_m",
-                                                      "plate_thickness_m")}
-    at_bounds = {}
-    for name, v in out.variables.items():
-        if v.fixed or name not in variables:
-            continue
-        tol = 1e-4 * max(v.upper - v.lower, abs(v.ref))
-        for side, b in (("lower", v.lower), ("upper", v.upper)):
-            if abs(variables[name] - b) <= tol:
-                at_bounds[name] = {"at": side, "bound": b}
-    variables["rate_N_per_m"] = float(res.out["rate_N_per_m"])
-    variables["lift_nodes_m"] = [float(v) for v in out.mechanism.lift.node_values]
-    # how the nodes make the lift (balancecam.evaluate_designs.design_lift rebuilds it from these)
-    lift = out.mechanism.lift
-    variables["lift_law"] = "periodic_spline" if isinstance(lift, ConstructionLift) else "trigonometric"
-    variables["lift_window_deg"] = math.degrees(getattr(lift, "window_cam_rad", 0.0)) * out.cycle.gear_ratio
-    variables["moving_average_equivalent_points_at_10deg"] = equivalent_points(window, 10.0)
-    # the nominal cam phase (the evaluation shown may be at a phase error of the robust set)
-    variables["cam_phase_deg"] = math.degrees(out.mechanism.phase_rad)
-    record = design_record(problem, out.mechanism, out.evaluation, status="optimal", kind="nlp", solver=solver,
-                           lower_bound=out.bound.lower_bound_velocity_std_rad_s, verification=out.verification,
-                           extra={"bound": bound, "variables": variables, "variables_at_bounds": at_bounds,
-                                  "limits": {"limit_margin": problem.design.constraints.limit_margin,
-                                             "solver_backoff": problem.design.solver.constraint_backoff,
-                                             "speed_range_rpm": out.evaluation.metrics["elements"]["speed_range_rpm"]},
-                                  "scenarios": out.scenarios,
-                                  "robust": {"objective": problem.design.robust.objective,
-                                             "phase_tolerance_deg": problem.design.robust.phase_tolerance_deg,
-                                             "worst_residual_velocity_std_rad_s":
-                                                 max(r["residual_velocity_std_rad_s"] for r in out.scenarios),
-                                             "worst_residual_to_stock_ratio":
-                                                 max(r["residual_to_stock_ratio"] for r in out.scenarios)}})
-    return record
 
 
 def run(args) -> int:
@@ -135,47 +67,3 @@ def run(args) -> int:
         print(f"  constraints violated at the verification step: {', '.join(bad)}")
     print(f"wrote {out}/")
     return 0
-
-
-def discrete_design(problem, outcome, record, *, progress=True, workers=1):
-    """The best buyable spring around a continuous optimum, as (outcome, record, search).
-
-    The chosen candidate's record carries the continuous optimum's figures
-    under ``continuous`` and the candidate table under ``discrete_search``;
-    when no candidate is feasible the continuous outcome and record are kept
-    (with the table) and ``search.best`` is None.
-    """
-    from ..optimize.discrete import discrete_search
-
-    search = discrete_search(problem, outcome, workers=workers, progress=progress)
-    cfg = problem.design.discrete
-    summary = {**search.summary(), "coil_step": cfg.coil_step, "neighbours": cfg.neighbours,
-               "wire_sizes": "problem" if cfg.wire_sizes_m else "shipped (balancecam.optimize.discrete.WIRE_SIZES_M)"}
-    continuous = {k: record[k] for k in ("metrics", "spring", "variables", "robust", "scenarios", "solver",
-                                         "all_constraints_satisfied") if k in record}
-    if search.best is None:
-        record["discrete_search"] = summary
-        return outcome, record, search
-    best = search.best_outcome
-    rec = record_of(search.problem, best)
-    rec["kind"] = "nlp-discrete"
-    rec["continuous"] = continuous
-    rec["discrete_search"] = summary
-    return best, rec, search
-
-
-DISCRETE_COLUMNS = ("wire_diameter_m", "active_coils", "status", "feasible", "chosen", "merit_rad_s", "merit_loss",
-                    "objective", "objective_loss", "worst_residual_to_stock_ratio", "mean_diameter_m",
-                    "free_length_m", "preload_N", "rate_N_per_m", "spring_mass_kg", "seconds", "violated")
-
-
-def write_discrete_csv(path, rows):
-    """The candidate table (one row per buyable spring tried)."""
-    import csv
-
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(DISCRETE_COLUMNS)
-        for r in rows:
-            w.writerow([" ".join(r[c]) if c == "violated" else ("" if r[c] is None else
-                        (f"{r[c]:.10g}" if isinstance(r[c], float) else r[c])) for c in DISCRETE_COLUMNS])

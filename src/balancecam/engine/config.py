@@ -11,9 +11,13 @@ combustion, heat transfer and vaporisation, its heat) from the cycle.
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 from typing import Optional
 
+import numpy as np
+
 from ..errors import ProblemError
+from ..output import read_csv
 from ..schema import param, section
 from . import thermo
 from .cycles import CYCLES, cycle_spec, forward_distance_deg
@@ -289,6 +293,33 @@ class EngineConfig:
         """Cross-file rule: with source = csv the torque file must exist and read."""
         if self.source != "csv":
             return
-        from .model import read_torque_csv
-
         read_torque_csv(problem.resolve(self.torque_csv), self.spec.cycle_deg, f"{key}.torque_csv")
+
+
+def read_torque_csv(path, cycle_deg: float, key: str = "engine.torque_csv"):
+    """Read a measured torque file: columns ``crank_angle_deg, torque_Nm`` over one cycle.
+
+    Raises
+    ------
+    ProblemError
+        Missing or unreadable file, missing columns, angles not increasing or
+        outside [0, cycle], fewer than 8 rows, non-finite values.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ProblemError(key, f"no such file: {path}")
+    try:
+        data = read_csv(path, finite=("crank_angle_deg", "torque_Nm"))
+    except (ValueError, IndexError, OSError) as exc:
+        raise ProblemError(key, f"cannot read {path.name}: {exc}") from None
+    for col in ("crank_angle_deg", "torque_Nm"):
+        if col not in data:
+            raise ProblemError(key, f"{path.name} has no column {col!r} (columns: {', '.join(data)})")
+    ang, tq = data["crank_angle_deg"], data["torque_Nm"]
+    if ang.size < 8:
+        raise ProblemError(key, f"{path.name} needs at least 8 rows, has {ang.size}")
+    if not (np.all(np.isfinite(ang)) and np.all(np.isfinite(tq))):
+        raise ProblemError(key, f"{path.name} has non-finite values")
+    if np.any(np.diff(ang) <= 0) or ang[0] < 0 or ang[-1] > cycle_deg:
+        raise ProblemError(key, f"{path.name}: crank_angle_deg must increase within [0, {cycle_deg:g}]")
+    return ang, tq

@@ -28,12 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import ProblemError
-from ..output import read_csv
 from . import inertia as inertia_mod
 from . import kinematics as kin
 from . import losses, thermo
-from .config import EngineConfig, InertiaComponentsConfig
+from .config import EngineConfig, InertiaComponentsConfig, read_torque_csv
 from .cycles import crank_grid, even_firing_offsets, forward_distance_deg, periodic_shift, window_mask
 
 COMPONENTS = ("driving", "inertia", "valve", "dipper", "friction")
@@ -142,35 +140,6 @@ class EngineCycle:
     def imep_Pa(self) -> float:
         """Indicated mean effective pressure, work per cycle / displacement [Pa]."""
         return self.indicated_work_J / self.displacement_m3
-
-
-def read_torque_csv(path, cycle_deg: float, key: str = "engine.torque_csv"):
-    """Read a measured torque file: columns ``crank_angle_deg, torque_Nm`` over one cycle.
-
-    Raises
-    ------
-    ProblemError
-        Missing or unreadable file, missing columns, angles not increasing or
-        outside [0, cycle], fewer than 8 rows, non-finite values.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise ProblemError(key, f"no such file: {path}")
-    try:
-        data = read_csv(path, finite=("crank_angle_deg", "torque_Nm"))
-    except (ValueError, IndexError, OSError) as exc:
-        raise ProblemError(key, f"cannot read {path.name}: {exc}") from None
-    for col in ("crank_angle_deg", "torque_Nm"):
-        if col not in data:
-            raise ProblemError(key, f"{path.name} has no column {col!r} (columns: {', '.join(data)})")
-    ang, tq = data["crank_angle_deg"], data["torque_Nm"]
-    if ang.size < 8:
-        raise ProblemError(key, f"{path.name} needs at least 8 rows, has {ang.size}")
-    if not (np.all(np.isfinite(ang)) and np.all(np.isfinite(tq))):
-        raise ProblemError(key, f"{path.name} has non-finite values")
-    if np.any(np.diff(ang) <= 0) or ang[0] < 0 or ang[-1] > cycle_deg:
-        raise ProblemError(key, f"{path.name}: crank_angle_deg must increase within [0, {cycle_deg:g}]")
-    return ang, tq
 
 
 def resample_periodic(angle_deg, values, theta_deg, cycle_deg):

@@ -30,6 +30,7 @@ import time
 import numpy as np
 
 from ..errors import UserError
+from ..problem import problem_from_payload, problem_payload
 
 #: Nominal metric spring-wire diameters [m] (a common supplier series; check against the supplier's list before ordering).
 WIRE_SIZES_M = tuple(v * 1e-3 for v in (
@@ -135,7 +136,7 @@ def solve_candidate(payload, wire_diameter_m: float, active_coils: float, init: 
     Parameters
     ----------
     payload : dict or Problem
-        The problem (:func:`balancecam.optimize.pareto.problem_payload` for a worker process).
+        The problem (:func:`balancecam.problem.problem_payload` for a worker process).
     wire_diameter_m : float
         Wire diameter held fixed [m].
     active_coils : float
@@ -148,7 +149,6 @@ def solve_candidate(payload, wire_diameter_m: float, active_coils: float, init: 
     dict
         ``outcome`` (SolveOutcome), ``retried``, ``seconds``.
     """
-    from .pareto import problem_from_payload
     from .solve import solve_problem
 
     problem = problem_from_payload(payload) if isinstance(payload, dict) else payload
@@ -236,7 +236,6 @@ def discrete_search(problem, outcome, *, workers: int = 1, progress: bool = True
     """
     if outcome.status != "optimal":
         raise UserError(f"{problem.name}: the discrete search needs an optimal continuous design, got {outcome.status}")
-    from .pareto import problem_payload
 
     objective = problem.design.robust.objective
     cont_merit = merit(outcome.scenarios, objective)

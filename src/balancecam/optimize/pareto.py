@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import UserError
+from ..problem import problem_from_payload, problem_payload
 
 
 @dataclasses.dataclass(frozen=True)
@@ -155,53 +156,6 @@ def epsilon_levels(floor: float, anchor: float, points: int) -> np.ndarray:
 # ---------------------------------------------------------------------------
 
 
-def _field_default(f):
-    if f.default is not dataclasses.MISSING:
-        return f.default
-    if f.default_factory is not dataclasses.MISSING:
-        return f.default_factory()
-    return dataclasses.MISSING
-
-
-def _table_of(section):
-    """A config dataclass back to its TOML table; fields at their default are left out."""
-    if dataclasses.is_dataclass(section):
-        out = {}
-        for f in dataclasses.fields(section):
-            v = getattr(section, f.name)
-            if dataclasses.is_dataclass(v) or v != _field_default(f):
-                out[f.name] = _table_of(v)
-        return out
-    if isinstance(section, tuple):
-        return [_table_of(v) for v in section]
-    return section
-
-
-def problem_payload(problem) -> dict:
-    """A picklable form of a :class:`~balancecam.problem.Problem` (for worker processes and dask).
-
-    Some config classes are built with :func:`dataclasses.make_dataclass` and
-    cannot be pickled by reference, so the problem travels as its TOML tables
-    (defaults left out: they include inf and None, which TOML cannot hold) and
-    is validated again on the worker by :func:`problem_from_payload`. The round
-    trip is checked here, so a problem that would not survive it is refused.
-    """
-    data = {"name": problem.name, "description": problem.description,
-            **{k: _table_of(v) for k, v in problem.sections.items()}}
-    payload = {"data": data, "name": problem.name, "path": None if problem.path is None else str(problem.path)}
-    if problem_from_payload(payload) != problem:
-        raise UserError(f"{problem.name}: the problem does not survive the round trip to a worker process")
-    return payload
-
-
-def problem_from_payload(payload: dict):
-    """Inverse of :func:`problem_payload`."""
-    from ..problem import problem_from_dict
-
-    path = payload["path"]
-    return problem_from_dict(payload["data"], name=payload["name"], path=None if path is None else Path(path))
-
-
 def solve_point(problem, objective_name: str, epsilon: float | None, init: dict | None = None,
                 files: bool = True, html: bool = True, keep: bool = False) -> dict:
     """Solve one point of the front and return its row, warm start and design files.
@@ -235,7 +189,7 @@ def solve_point(problem, objective_name: str, epsilon: float | None, init: dict 
         solved again from the convex-bound start), ``init`` (start values for neighbours, or None) and
         ``files`` {name: bytes}.
     """
-    from ..commands.solve import solve_and_record
+    from ..pipeline import solve_and_record
     from .solve import neighbour_start
 
     if isinstance(problem, dict):

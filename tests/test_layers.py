@@ -1,0 +1,116 @@
+"""The package's imports point down: no cycle, physics never imports the layers above it, nothing imports the CLI.
+
+The graph is read from the source with :mod:`ast` — every ``import`` and
+``from ... import`` statement, at module level and inside functions (a lazy
+import is still a dependency) — so the test does not depend on what happens
+to be imported at run time.
+"""
+
+import ast
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parents[1] / "src" / "balancecam"
+
+#: The physics layer: engine, spring, cam, mechanism, dynamics, machine elements, the design
+#: model's constraint registry and the measurement-chain and variability models.
+PHYSICS_PREFIXES = ("balancecam.engine", "balancecam.elements")
+PHYSICS_MODULES = {"balancecam.spring", "balancecam.cam", "balancecam.mechanism", "balancecam.dynamics",
+                   "balancecam.instrument", "balancecam.variability", "balancecam.constraints",
+                   "balancecam.signals"}
+#: What every layer may use: exceptions, the NumPy/CasADi operator shim, the config schema, file helpers.
+FOUNDATION = {"balancecam", "balancecam.errors", "balancecam._backend", "balancecam.schema", "balancecam.output"}
+CLI_PREFIXES = ("balancecam.commands", "balancecam.cli", "balancecam.__main__")
+
+
+def _modules() -> dict:
+    mods = {}
+    for f in PACKAGE.rglob("*.py"):
+        parts = list(f.relative_to(PACKAGE.parent).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        mods[".".join(parts)] = f
+    return mods
+
+
+def _graph() -> dict:
+    mods = _modules()
+    edges = {m: set() for m in mods}
+    for m, f in mods.items():
+        package = m.split(".") if f.name == "__init__.py" else m.split(".")[:-1]
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                base = ".".join(package[:len(package) - node.level + 1]) if node.level else ""
+                name = ".".join(p for p in (base, node.module or "") if p)
+                targets = [f"{name}.{a.name}" if f"{name}.{a.name}" in mods else name for a in node.names]
+            elif isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            else:
+                continue
+            edges[m].update(t for t in targets if t in mods and t != m)
+    return edges
+
+
+def _cycles(edges: dict) -> list:
+    """Strongly connected components with more than one module (Tarjan)."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in edges[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(edges):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def _is_physics(m: str) -> bool:
+    return m.startswith(PHYSICS_PREFIXES) or m in PHYSICS_MODULES
+
+
+def test_the_graph_is_read():
+    # the walker sees the package (guards the tests below against passing on an empty graph)
+    edges = _graph()
+    assert "balancecam.optimize.nlp" in edges["balancecam.optimize.solve"]
+    assert "balancecam.engine.config" in edges["balancecam.engine.model"]
+    assert "balancecam.pipeline" in edges["balancecam.optimize.pareto"]   # a lazy import counts
+
+
+def test_no_import_cycle():
+    assert _cycles(_graph()) == []
+
+
+def test_a_cycle_is_found():
+    # the detector itself, on a made-up graph
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def test_physics_imports_only_physics_and_the_foundation():
+    edges = _graph()
+    upward = {m: sorted(t for t in edges[m] if not (_is_physics(t) or t in FOUNDATION))
+              for m in edges if _is_physics(m)}
+    assert {m: t for m, t in upward.items() if t} == {}
+
+
+def test_only_the_cli_imports_the_cli():
+    edges = _graph()
+    users = {m: sorted(t for t in edges[m] if t.startswith(CLI_PREFIXES))
+             for m in edges if not m.startswith(CLI_PREFIXES)}
+    assert {m: t for m, t in users.items() if t} == {}
