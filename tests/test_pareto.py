@@ -18,7 +18,7 @@ from balancecam import spring as sp
 from balancecam.cli import main as balancecam
 from balancecam.errors import UserError
 from balancecam.optimize import pareto
-from balancecam.problem import load_problem
+from balancecam.problem import load_problem, problem_from_payload, problem_payload
 from _coarse import coarse_optimal_text  # noqa: E402  (tests/_coarse.py)
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
@@ -110,7 +110,7 @@ def test_every_shipped_problem_survives_the_trip_to_a_worker():
         if f.endswith("gx120_bench.toml"):  # a bench study, not a problem
             continue
         p = load_problem(f)
-        assert pareto.problem_from_payload(pareto.problem_payload(p)) == p, f
+        assert problem_from_payload(problem_payload(p)) == p, f
 
 
 def test_thesis_problem_is_found_next_to_the_optimal_one():
@@ -197,36 +197,45 @@ def test_coarse_front_writes_a_solve_format_folder_per_point(coarse_front):
         assert (out / knee["design_dir"] / "report.html").is_file()
 
 
-def test_default_sweep_writes_the_knee_folder_only_and_the_same_numbers(coarse_front, tmp_path):
+@pytest.fixture(scope="module")
+def two_point_front(coarse_front, tmp_path_factory):
+    """The coarse problem's 2-point front, serial in this process, default --designs (knee)."""
+    prob = coarse_front[0]
+    out = tmp_path_factory.mktemp("pareto2") / "knee"
+    rc = balancecam(["pareto", str(prob), "--points", "2", "--workers", "1", "--compare", "none", "--out", str(out)])
+    assert rc == 0
+    with open(out / "pareto.csv", newline="") as fh:
+        return out, list(csv.DictReader(fh))
+
+
+def test_default_sweep_writes_the_knee_folder_only_and_the_same_numbers(coarse_front, two_point_front):
     # --designs knee (the default): every point in pareto.csv, one design folder (written after
     # the sweep from the design its worker kept); serial in this process, the 2-point sweep's
-    # ε level is the 4-point sweep's f_max/2 from the same start (the anchor)
+    # ε level is the 4-point sweep's f_max/2, started from the anchor here and from the 3/4 f_max
+    # point there: the same optimum to IPOPT's tolerance
     prob, out, rows, summ = coarse_front
-    rc = balancecam(["pareto", str(prob), "--points", "2", "--workers", "1", "--compare", "none",
-                     "--out", str(tmp_path / "knee")])
-    assert rc == 0
-    with open(tmp_path / "knee" / "pareto.csv", newline="") as fh:
-        krows = list(csv.DictReader(fh))
+    knee_out, krows = two_point_front
     assert len(krows) == 2
     # two points have no knee: the folder is the smoothest point's (the unconstrained anchor, last row)
-    assert json.loads((tmp_path / "knee" / "pareto.json").read_text())["knee"] is None
-    folders = sorted(p.name for p in (tmp_path / "knee" / "points").iterdir())
+    assert json.loads((knee_out / "pareto.json").read_text())["knee"] is None
+    folders = sorted(p.name for p in (knee_out / "points").iterdir())
     assert [r["design_dir"] for r in krows] == ["", "points/01"] and folders == ["01"]
-    d = tmp_path / "knee" / "points" / "01"
+    d = knee_out / "points" / "01"
     for f in ("design.json", "profile.csv", "cam.dxf", "cam.pdf", "report.md", "report.html"):
         assert (d / f).is_file(), f
     mid = next(r for r in rows if abs(float(r["epsilon"]) - float(krows[0]["epsilon"])) < 1e-12)
-    # same IPOPT problem from the same start in another process: round-off apart
+    # same NLP, other start, other process: IPOPT's tolerance apart
     assert float(krows[0]["residual_velocity_std_rad_s"]) == pytest.approx(
         float(mid["residual_velocity_std_rad_s"]), rel=1e-6)
 
 
-def test_dask_cluster_gives_the_process_pool_numbers(coarse_front, tmp_path):
-    # Same tasks, same warm starts → the same IPOPT runs: with 2 points the
-    # only ε level is f_max/2, which the 4-point sweep also solved from the
-    # same start (the anchor), so the numbers must agree to round-off.
+def test_dask_cluster_gives_the_in_process_numbers(coarse_front, two_point_front, tmp_path):
+    # Same tasks, same starts → the same IPOPT runs: the 2-point sweep's only ε level
+    # (f_max/2) starts from the anchor on the cluster and in this process, so the numbers
+    # must agree to round-off.
     distributed = pytest.importorskip("dask.distributed")
-    prob, out, rows, summ = coarse_front
+    prob = coarse_front[0]
+    rows = two_point_front[1]
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None,
                                   processes=True) as cluster:
         rc = balancecam(["pareto", str(prob), "--points", "2", "--scheduler", cluster.scheduler_address,

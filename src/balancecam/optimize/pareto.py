@@ -222,6 +222,15 @@ def solve_point(problem, objective_name: str, epsilon: float | None, init: dict 
     return result
 
 
+def prepare_point(problem, objective_name: str) -> None:
+    """Generate the sweep's NLP in this worker while the anchor is solved in another (no result)."""
+    from .solve import prepare
+
+    if isinstance(problem, dict):
+        problem = problem_from_payload(problem)
+    prepare(problem, {OBJECTIVES[objective_name].override: math.inf})
+
+
 def design_files(design, html: bool = True) -> dict:
     """A point's design folder (the solve format plus its report) as {file name: bytes}.
 
@@ -455,6 +464,8 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
     want_html = html == "all"
     sent = problem if executor is None else problem_payload(problem)
     try:
+        for _ in range(k - 1 if executor is not None and scheduler is None else 0):
+            executor.submit(prepare_point, sent, obj.name)  # the other workers build the NLP meanwhile
         (anchor,) = _run_round(executor, [(sent, obj.name, None, None, files, want_html, keep)], progress)
         if anchor["status"] != "optimal":
             raise UserError(f"{problem.name}: the unconstrained design is {anchor['status']} "
@@ -477,14 +488,14 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
             if r["status"] == "optimal":
                 solved.append((r["values"][obj.column], r))
 
-        # largest budget first; a worker that finishes takes the next level at once, started from
-        # the nearest point solved by then (no round waits for its slowest point)
-        pending = list(levels[::-1])
+        pending = list(levels[::-1])   # largest budget first
         if executor is None:
+            # serial: one chain down from the anchor, each level from the one above
             for eps in pending:
                 progress.update(started=1)
                 finish(eps, solve_point(*task(eps)))
-        else:
+        elif start != "nearest":
+            # independent points (the convex-bound start): whichever worker is free takes the next
             running = {}
             while pending or running:
                 while pending and len(running) < k:
@@ -493,6 +504,34 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
                     progress.update(started=1)
                 done = next(cf.as_completed(running))
                 finish(running.pop(done), done.result())
+        else:
+            # chains of neighbouring levels, one per worker, each point started from the previous
+            # point of its chain (a warm start is only as good as its neighbour is near). The top
+            # chain starts below the anchor, the second at the smallest budget from a flat lift,
+            # any further ones spread between; a chain that finishes takes the pending level
+            # nearest its last, so the chains walk towards each other and meet where the work
+            # balances.
+            asc = sorted(pending)
+            n = min(k, len(asc))
+            firsts = [asc[-1]] + [asc[round((i - 1) * len(asc) / (n - 1))] for i in range(1, n)]
+            flat = {"lift_nodes": np.zeros(problem.design.lift.nodes)}
+            running = {}
+
+            def submit(c, eps, init):
+                pending.remove(eps)
+                t = task(eps)
+                running[executor.submit(solve_point, *t[:3], init if init is not None else t[3], *t[4:])] = (c, eps)
+                progress.update(started=1)
+
+            for c, eps in enumerate(firsts):
+                submit(c, eps, flat if c else None)
+            while running:
+                done = next(cf.as_completed(running))
+                c, last = running.pop(done)
+                r = done.result()
+                finish(last, r)
+                if pending:
+                    submit(c, min(pending, key=lambda e: abs(e - last)), r["init"] if r["status"] == "optimal" else None)
     finally:
         close()
     wall = time.perf_counter() - t0

@@ -291,6 +291,64 @@ def nlp_settings(design: DesignConfig, gear_ratio: float, progress: bool = True)
                        construction_step_deg=lift.construction_step_deg, torque_convention=lift.torque_convention)
 
 
+@dataclasses.dataclass
+class NLPInputs:
+    """What :func:`solve_problem` hands the NLP, from a problem and its overrides.
+
+    ``points`` (name, weight, engine cycle at the verification step), ``cycle``
+    (the first), ``phases`` [rad], ``engine`` / ``engines`` (the NLP's view of
+    the first / every point), ``env`` (overrides applied: the bound and the
+    check), ``env_nlp`` and ``parameters`` (the budgets as NLP parameters),
+    ``variables``, ``settings``, ``scenarios`` (point × phase error).
+    """
+
+    points: list
+    cycle: object
+    phases: np.ndarray
+    engine: EngineTorque
+    engines: list
+    env: Envelope
+    env_nlp: Envelope
+    parameters: dict
+    variables: dict
+    settings: NLPSettings
+    scenarios: list
+
+
+def nlp_inputs(problem, overrides: dict | None = None, progress: bool = False) -> NLPInputs:
+    """The engine runs, envelope, variables, settings and scenarios of ``problem`` (see :class:`NLPInputs`)."""
+    if problem.mechanism is None or problem.design is None:
+        raise UserError("solve needs [mechanism] and [design] sections in the problem file")
+    design = problem.design
+    # one engine run per operating point at the verification step; the NLP samples it on its coarser grid
+    points = operating_points(problem, design.solver.verify_step_deg)
+    cycle = points[0][2]
+    phases = phase_errors(problem, cycle.gear_ratio)
+    base = envelope(problem, cycle.gear_ratio, [c.speed_rpm for _, _, c in points])
+    # budgets (the Pareto ε levels) enter the NLP as parameters: one solver serves every level
+    params = {k: float(v) if math.isfinite(v) else PARAMETER_KEYS[k] for k, v in (overrides or {}).items()
+              if k in PARAMETER_KEYS}
+    engines = [nlp_engine(cyc, design.solver.grid_step_deg) for _, _, cyc in points]
+    scen = [Scenario(e, weight / len(phases), float(ph), f"{name}, phase {math.degrees(ph):+g}°")
+            for (name, weight, _), e in zip(points, engines) for ph in phases]
+    return NLPInputs(points, cycle, phases, engines[0], engines, with_overrides(base, overrides),
+                     with_overrides(base, {k: v for k, v in (overrides or {}).items() if k not in params}), params,
+                     design_variables(problem), nlp_settings(design, cycle.gear_ratio, progress), scen)
+
+
+def prepare(problem, overrides: dict | None = None) -> None:
+    """Generate the problem's NLP derivatives into this process's solver cache ahead of its first solve.
+
+    A sweep's idle worker does this while the anchor is solved elsewhere, so
+    its first ε level is an IPOPT call.
+    """
+    from .nlp import SOLVERS
+
+    inp = nlp_inputs(problem, overrides)
+    SOLVERS.get(inp.scenarios, inp.env_nlp, inp.variables, inp.settings, None, problem.design.robust.objective,
+                tuple(sorted(inp.parameters)))
+
+
 def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                   overrides: dict | None = None) -> SolveOutcome:
     """Design the optimal mechanism for ``problem`` (needs ``[mechanism]`` and ``[design]``).
@@ -314,32 +372,18 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
     ``evaluation`` is the first point at nominal phase and ``scenarios`` lists
     the checking simulation of each.
     """
-    if problem.mechanism is None or problem.design is None:
-        raise UserError("solve needs [mechanism] and [design] sections in the problem file")
     log = (lambda msg: print(msg, file=sys.stderr, flush=True)) if progress else (lambda msg: None)
     design = problem.design
-    # one engine run per operating point at the verification step; the NLP samples it on its coarser grid
-    points = operating_points(problem, design.solver.verify_step_deg)
-    cycle = points[0][2]
-    phases = phase_errors(problem, cycle.gear_ratio)
-    eng = nlp_engine(cycle, design.solver.grid_step_deg)
-    base = envelope(problem, cycle.gear_ratio, [c.speed_rpm for _, _, c in points])
-    env = with_overrides(base, overrides)
-    # budgets (the Pareto ε levels) enter the NLP as parameters: one solver serves every level
-    params = {k: float(v) if math.isfinite(v) else PARAMETER_KEYS[k] for k, v in (overrides or {}).items()
-              if k in PARAMETER_KEYS}
-    env_nlp = with_overrides(base, {k: v for k, v in (overrides or {}).items() if k not in params})
-    variables = design_variables(problem)
-    settings = nlp_settings(design, cycle.gear_ratio, progress)
-    scen, bounds = [], []
+    inp = nlp_inputs(problem, overrides, progress)
+    points, cycle, phases, eng, env, env_nlp, params, variables, settings, scen = (
+        inp.points, inp.cycle, inp.phases, inp.engine, inp.env, inp.env_nlp, inp.parameters, inp.variables,
+        inp.settings, inp.scenarios)
+    bounds = []
     log(f"[{problem.name}] convex bound (cvxpy/Clarabel) for {len(points)} operating point(s) ...")
-    for name, weight, cyc in points:
-        e = nlp_engine(cyc, design.solver.grid_step_deg)
+    for e in inp.engines:
         I = e.inertia_kg_m2 + env.added_inertia_kg_m2
         stock = periodic_speed(e.theta_rad, lambda t, w, e=e: e.torque(w), I, e.omega_mean_rad_s)
         bounds.append(bound_for(e, env, variables, settings, float(stock.omega_rad_s.max())))
-        for ph in phases:
-            scen.append(Scenario(e, weight / len(phases), float(ph), f"{name}, phase {math.degrees(ph):+g}°"))
     bnd = bounds[0]
     log(f"[{problem.name}] lower bound on residual speed std: {bnd.lower_bound_velocity_std_rad_s:.4g} rad/s "
         f"({bnd.status}, spring capacity {bnd.energy_capacity_J:.1f} J)")
