@@ -349,6 +349,11 @@ def design_from_outcome(outcome) -> Design:
 
 
 def timed_solve(problem, init=None):
+    """One cold continuous solve: the process's prepared NLPs and bounds are dropped first."""
+    from balancecam.optimize import nlp, solve as solve_module
+
+    nlp.SOLVERS.clear()
+    solve_module._BOUNDS.clear()
     t, c = time.perf_counter(), time.process_time()
     out = solve_problem(problem, progress=False, init=init)
     return out, time.perf_counter() - t, time.process_time() - c
