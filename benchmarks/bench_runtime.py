@@ -70,8 +70,8 @@ def run(cmd, label):
         raise SystemExit(f"{label} failed ({p.returncode}):\n{p.stderr[-2000:]}")
     totals = next((json.loads(line[6:]) for line in p.stdout.splitlines() if line.startswith("BENCH ")), {})
     print(f"[{label}] {wall:.1f} s wall" + (f", IPOPT {totals['ipopt_seconds']:.1f} s in {totals['ipopt_calls']} "
-                                            f"solves, nlpsol {totals['nlpsol_seconds']:.1f} s" if totals else ""),
-          flush=True)
+                                            f"solves, nlpsol {totals['nlpsol_seconds']:.1f} s (this process)"
+                                            if totals.get("ipopt_calls") else ""), flush=True)
     return {"wall_seconds": wall, **totals}
 
 
@@ -96,6 +96,9 @@ def main(argv=None):
             folder = tmp / label
             out[label] = run([py, "-c", _INSTRUMENTED, "pareto", str(PROBLEM), "--points", str(args.points),
                               "--workers", str(k), "--compare", "none", "--out", str(folder)], label)
+            if k > 1:  # the points are solved in worker processes, which the wrapper does not see
+                for key in ("ipopt_seconds", "ipopt_calls", "ipopt_iterations", "nlpsol_seconds", "nlpsol_calls"):
+                    out[label].pop(key, None)
             summary = json.loads((folder / "pareto.json").read_text())
             out[label].update(points=summary["points"], feasible=summary["feasible"],
                               front=summary["front"], knee=summary["knee"])
