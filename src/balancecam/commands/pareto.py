@@ -14,9 +14,12 @@ from ..errors import UserError
 DESCRIPTION = """\
 ε-constraint sweep: solve the unconstrained design (the smoothest the problem
 allows, objective value f_max), then N-1 designs with the second objective
-limited to eps_j = f_floor + j (f_max - f_floor) / N, j = 1..N-1, largest first,
-each warm-started from the nearest solved point. Points run in parallel on a
-local process pool (--workers) or on a dask.distributed cluster (--scheduler).
+limited to eps_j = f_floor + j (f_max - f_floor) / N, j = 1..N-1, as chains of
+neighbouring levels (one down from the unconstrained design, one up from the
+smallest budget, ...), each point warm-started from the previous one of its
+chain; the budget is an NLP parameter, so each worker builds the NLP once.
+Points run on a local process pool (--workers) or a dask.distributed cluster
+(--scheduler).
 Writes pareto.csv, pareto.json, pareto.png (front, knee, dominated and failed
 points, the thesis' design) and points/NN/ design folders in the solve format,
 each with report.md (and report.html): the knee's only by default (--designs)."""
