@@ -111,6 +111,27 @@ def test_lower_bound_is_below_the_design(solved):
     assert 0.0 <= lb <= solved.evaluation.metrics["residual_velocity_std_rad_s"]
 
 
+def test_convex_bound_against_its_closed_forms(solved):
+    # Two ends of the relaxation with closed forms (the GX120 torque on the NLP grid):
+    # no spring, no follower, no friction: nothing can move energy, so the bound is the
+    # stock kinetic-energy swing, std(W(θ) − W̄ θ) / (I ω_max), computed here with NumPy;
+    # a spring that can hold the whole swing at any rate: the bound is 0.
+    # Tolerance: Clarabel's default tolerances (1e-8) leave the square root of the objective within 1e-5
+    from balancecam.dynamics import cumulative_work
+    from balancecam.optimize.bound import convex_bound
+
+    eng = solved.engine_nlp
+    th, T = eng.theta_rad, eng.torque(eng.omega_mean_rad_s)
+    I, w_max = eng.inertia_kg_m2, 1.05 * eng.omega_mean_rad_s
+    h = th[1] - th[0]
+    W = cumulative_work(T, h)
+    swing = W[:-1] - W[-1] * th / (h * th.size)
+    none = convex_bound(th, T, I, w_max, energy_capacity_J=0.0, energy_rate_J_per_rad=0.0)
+    np.testing.assert_allclose(none.lower_bound_velocity_std_rad_s, swing.std() / (I * w_max), rtol=1e-5)
+    full = convex_bound(th, T, I, w_max, energy_capacity_J=2.0 * np.ptp(swing), energy_rate_J_per_rad=1e6)
+    assert full.lower_bound_velocity_std_rad_s < 1e-6 * none.lower_bound_velocity_std_rad_s
+
+
 def test_same_input_same_design():
     # Issue 5: the same input gives the same design to 1e-6 relative.
     from balancecam.optimize.solve import solve_problem

@@ -136,17 +136,22 @@ class Variable:
 
 @dataclasses.dataclass
 class NLPSettings:
-    nodes: int = 72
-    lift_lower_m: float = -0.012
-    lift_upper_m: float = 0.025
-    max_iter: int = 3000
-    tol: float = 1e-8
-    friction_weight_rad_s_per_J: float = 0.0
-    print_level: int = 0
-    progress: bool = True
-    family: str = "nodes"                 # "nodes" | "construction" (design.lift.family)
-    construction_step_deg: float = 10.0   # crank step of the construction (Table 7)
-    torque_convention: str = "thesis"     # "thesis" | "energy" (cam.construction_lift)
+    """The NLP's settings, built from ``[design]`` by :func:`balancecam.optimize.solve.nlp_settings`.
+
+    No defaults here: they live in one place, the config (``design.lift``, ``design.solver``).
+    """
+
+    nodes: int                          # lift nodes (design.lift.nodes, or the construction's points)
+    lift_lower_m: float                 # design.lift.lower_m
+    lift_upper_m: float                 # design.lift.upper_m
+    max_iter: int                       # design.solver.max_iter
+    tol: float                          # design.solver.tol
+    friction_weight_rad_s_per_J: float  # design.solver.friction_weight_rad_s_per_J
+    print_level: int                    # design.solver.print_level
+    progress: bool                      # print IPOPT's iterations
+    family: str                         # "nodes" | "construction" (design.lift.family)
+    construction_step_deg: float        # crank step of the construction (Table 7)
+    torque_convention: str              # "thesis" | "energy" (cam.construction_lift)
 
 
 def spring_quantities(x, env: Envelope, nominal_d: float):
