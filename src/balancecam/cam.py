@@ -367,10 +367,19 @@ class PeriodicSpline:
         return len(self.knots)
 
     def _second_derivative_operator(self):
-        k = np.asarray(self.knots)
-        h = np.diff(np.append(k, k[0] + TWO_PI))  # h[j] = knot[j+1] - knot[j]
+        """The knot second derivatives as a matrix on the knot values: ``m = A⁻¹ C y``."""
         a, b = self.knot_system()
-        return np.linalg.solve(a, b), h
+        return np.linalg.solve(a, b)
+
+    def _locate(self, phi):
+        """For each angle: its knot interval ``j``, the next knot ``jp``, the interval's width ``hj`` and position ``t`` in it."""
+        k = np.asarray(self.knots)
+        n = k.size
+        h = np.diff(np.append(k, k[0] + TWO_PI))
+        p = np.asarray(phi, dtype=float)
+        pw = np.mod(p - k[0], TWO_PI) + k[0]
+        j = np.clip(np.searchsorted(k, pw, side="right") - 1, 0, n - 1)
+        return j, (j + 1) % n, h[j], (pw - k[j]) / h[j]
 
     def local_matrices(self, phi):
         """Sparse form of :meth:`matrices`: the k-th derivative is ``Y[k] @ values + Q[k] @ m``.
@@ -388,15 +397,9 @@ class PeriodicSpline:
             [m/rad^2] (at most two non-zeros a row); ``m`` solves
             ``A m = C values`` with ``A, C`` from :meth:`knot_system`.
         """
-        k = np.asarray(self.knots)
-        n = k.size
-        h = np.diff(np.append(k, k[0] + TWO_PI))
+        n = len(self.knots)
         p = np.atleast_1d(np.asarray(phi, dtype=float))
-        pw = np.mod(p - k[0], TWO_PI) + k[0]
-        j = np.clip(np.searchsorted(k, pw, side="right") - 1, 0, n - 1)
-        jp = (j + 1) % n
-        hj = h[j]
-        t = (pw - k[j]) / hj
+        j, jp, hj, t = self._locate(p)
         rows = np.arange(p.size)
         Y = [np.zeros((p.size, n)) for _ in range(4)]
         Q = [np.zeros((p.size, n)) for _ in range(4)]
@@ -445,38 +448,9 @@ class PeriodicSpline:
             ``s = M0 @ y`` [m], ``s' = M1 @ y`` [m/rad], ``s'' = M2 @ y``,
             ``s''' = M3 @ y`` (piecewise constant: the spline is C2, not C3).
         """
-        k = np.asarray(self.knots)
-        n = k.size
-        kop, h = self._second_derivative_operator()
-        p = np.atleast_1d(np.asarray(phi, dtype=float))
-        pw = np.mod(p - k[0], TWO_PI) + k[0]
-        j = np.clip(np.searchsorted(k, pw, side="right") - 1, 0, n - 1)
-        jp = (j + 1) % n
-        hj = h[j]
-        t = (pw - k[j]) / hj
-        rows = np.arange(p.size)
-        mats = []
-        # coefficients on y (ey) and on the knot second derivatives m (em)
-        ey0 = np.zeros((p.size, n)); em0 = np.zeros((p.size, n))
-        ey1 = np.zeros((p.size, n)); em1 = np.zeros((p.size, n))
-        em2 = np.zeros((p.size, n)); em3 = np.zeros((p.size, n))
-        np.add.at(ey0, (rows, j), 1.0 - t)
-        np.add.at(ey0, (rows, jp), t)
-        np.add.at(em0, (rows, j), hj**2 / 6.0 * ((1.0 - t) ** 3 - (1.0 - t)))
-        np.add.at(em0, (rows, jp), hj**2 / 6.0 * (t**3 - t))
-        np.add.at(ey1, (rows, j), -1.0 / hj)
-        np.add.at(ey1, (rows, jp), 1.0 / hj)
-        np.add.at(em1, (rows, j), -hj / 6.0 * (3.0 * (1.0 - t) ** 2 - 1.0))
-        np.add.at(em1, (rows, jp), hj / 6.0 * (3.0 * t**2 - 1.0))
-        np.add.at(em2, (rows, j), 1.0 - t)
-        np.add.at(em2, (rows, jp), t)
-        np.add.at(em3, (rows, j), -1.0 / hj)
-        np.add.at(em3, (rows, jp), 1.0 / hj)
-        mats.append(ey0 + em0 @ kop)
-        mats.append(ey1 + em1 @ kop)
-        mats.append(em2 @ kop)
-        mats.append(em3 @ kop)
-        return tuple(mats)
+        Y, Q = self.local_matrices(phi)
+        kop = self._second_derivative_operator()
+        return tuple(y + q @ kop for y, q in zip(Y, Q))
 
     def evaluate(self, values, phi):
         """Lift and derivatives ``(s, s', s'', s''')`` at ``phi`` for knot ``values``.
@@ -486,17 +460,10 @@ class PeriodicSpline:
         """
         if is_symbolic(values):
             return tuple(_matvec(m, values) for m in self.matrices(phi))
-        k = np.asarray(self.knots)
-        n = k.size
         y = np.asarray(values, dtype=float).ravel()
-        kop, h = self._second_derivative_operator()
+        kop = self._second_derivative_operator()
         m = kop @ y
-        p = np.asarray(phi, dtype=float)
-        pw = np.mod(p - k[0], TWO_PI) + k[0]
-        j = np.clip(np.searchsorted(k, pw, side="right") - 1, 0, n - 1)
-        jp = (j + 1) % n
-        hj = h[j]
-        t = (pw - k[j]) / hj
+        j, jp, hj, t = self._locate(phi)
         u = 1.0 - t
         s = u * y[j] + t * y[jp] + hj**2 / 6.0 * ((u**3 - u) * m[j] + (t**3 - t) * m[jp])
         s1 = (y[jp] - y[j]) / hj + hj / 6.0 * (-(3.0 * u**2 - 1.0) * m[j] + (3.0 * t**2 - 1.0) * m[jp])
