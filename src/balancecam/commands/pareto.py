@@ -192,7 +192,9 @@ def run(args) -> int:
             d.mkdir(parents=True)
             for name, data in p["files"].items():
                 (d / name).write_bytes(data)
-            if p["knee"] and args.html == "knee" and (d / "design.json").is_file():
+            # --designs all --html knee: the workers wrote the folders without report.html
+            # (--designs knee writes the knee's folder with it already)
+            if p["knee"] and args.designs == "all" and args.html == "knee" and (d / "design.json").is_file():
                 write_report(d, html=True)
         write_pareto_csv(tmp / "pareto.csv", rows, result.objective.column)
         write_json(tmp / "pareto.json", summary(result, thesis, position, problem,

@@ -494,23 +494,13 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
             for eps in pending:
                 progress.update(started=1)
                 finish(eps, solve_point(*task(eps)))
-        elif start != "nearest":
-            # independent points (the convex-bound start): whichever worker is free takes the next
-            running = {}
-            while pending or running:
-                while pending and len(running) < k:
-                    eps = pending.pop(0)
-                    running[executor.submit(solve_point, *task(eps))] = eps
-                    progress.update(started=1)
-                done = next(cf.as_completed(running))
-                finish(running.pop(done), done.result())
         else:
             # chains of neighbouring levels, one per worker, each point started from the previous
             # point of its chain (a warm start is only as good as its neighbour is near). The top
             # chain starts below the anchor, the second at the smallest budget from a flat lift,
             # any further ones spread between; a chain that finishes takes the pending level
             # nearest its last, so the chains walk towards each other and meet where the work
-            # balances.
+            # balances. With --start bound every point starts from the convex bound instead.
             asc = sorted(pending)
             n = min(k, len(asc))
             firsts = [asc[-1]] + [asc[round((i - 1) * len(asc) / (n - 1))] for i in range(1, n)]
@@ -520,6 +510,7 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
             def submit(c, eps, init):
                 pending.remove(eps)
                 t = task(eps)
+                init = init if start == "nearest" else None
                 running[executor.submit(solve_point, *t[:3], init if init is not None else t[3], *t[4:])] = (c, eps)
                 progress.update(started=1)
 
