@@ -863,11 +863,13 @@ class PreparedNLP:
     WARM_ITERATIONS = 80
 
     def __init__(self, scenarios, env: Envelope, variables: dict, settings: NLPSettings,
-                 init: dict | None = None, objective: str = "weighted", parameters: tuple = ()):
-        self.key = structure_key(scenarios, env, variables, settings, objective, parameters)
+                 init: dict | None = None, objective: str = "weighted", parameters: tuple = (),
+                 key: str | None = None):
+        self.key = key or structure_key(scenarios, env, variables, settings, objective, parameters)
         self.scenarios, self.env, self.settings, self.objective = scenarios, env, settings, objective
         self.parameters = tuple(parameters)
         self.built = build(scenarios, env, variables, settings, init, objective=objective, parameters=self.parameters)
+        self.nx = self.built.builder.vectors()[0].shape[0]
         self.solvers, self.callbacks = {}, {}
         self.setup_seconds = 0.0
         self.solves = 0
@@ -923,7 +925,7 @@ class PreparedNLP:
         B = build(self.scenarios, self.env, variables, self.settings, init, objective=self.objective,
                   parameters=self.parameters).builder
         x, g, lbx, ubx, x0, lbg, ubg = B.vectors()
-        if x.shape[0] != self.built.builder.vectors()[0].shape[0]:
+        if x.shape[0] != self.nx:
             raise RuntimeError("the prepared NLP's structure changed (a build input missing from structure_key)")
         named = {"x0": x0, "lbx": lbx, "ubx": ubx, "lbg": lbg, "ubg": ubg, "p": pval}
         warm = dict(named)
@@ -973,7 +975,7 @@ class SolverCache:
             self.hits += 1
             return self.items[key]
         self.misses += 1
-        prepared = PreparedNLP(scenarios, env, variables, settings, init, objective, parameters)
+        prepared = PreparedNLP(scenarios, env, variables, settings, init, objective, parameters, key=key)
         if self.size <= 0:
             return prepared
         self.items[key] = prepared
