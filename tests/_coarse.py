@@ -9,12 +9,14 @@ from pathlib import Path
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 COARSE = (("crank_step_deg", "1.0"), ("grid_step_deg", "4.0"), ("verify_step_deg", "1.0"), ("nodes", "36"))
+#: Coarser still (24 nodes, 8° NLP grid): a few seconds per solve, for multi-start and infeasibility tests.
+VERY_COARSE = (("crank_step_deg", "1.0"), ("grid_step_deg", "8.0"), ("verify_step_deg", "1.0"), ("nodes", "24"))
 
 
-def coarse_optimal_text() -> str:
+def coarse_optimal_text(settings=COARSE) -> str:
     """gx120_optimal.toml's text with the coarse settings substituted (each key exactly once)."""
     text = (PROBLEMS / "gx120_optimal.toml").read_text()
-    for key, value in COARSE:
+    for key, value in settings:
         text, n = re.subn(rf"^{key} = [0-9.]+", f"{key} = {value}", text, flags=re.M)
         if n != 1:
             raise AssertionError(f"{key} not found once in gx120_optimal.toml")

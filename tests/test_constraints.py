@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _coarse import coarse_optimal_text  # noqa: E402  (tests/_coarse.py)
+from _coarse import VERY_COARSE, coarse_optimal_text  # noqa: E402  (tests/_coarse.py)
 
 from balancecam import constraints as cons  # noqa: E402
 from balancecam import design  # noqa: E402
@@ -476,12 +476,8 @@ def test_infeasible_problem_names_registry_groups():
     # Closed form: max_outer_radius_m = 10 mm is below R0 = 50 mm, and below the hub
     # (bore/2 + t2 = 10.8 mm) plus the 4 mm web that min_hub_web_m demands of the base
     # circle (outer ≥ base circle ≥ 14.8 mm): no cam exists, whatever the lift.
-    text = coarse_optimal_text()
+    text = coarse_optimal_text(VERY_COARSE)
     text, n = re.subn(r"^max_outer_radius_m = [0-9.]+", "max_outer_radius_m = 0.010", text, flags=re.M)
-    assert n == 1
-    text, n = re.subn(r"^nodes = 36", "nodes = 24", text, flags=re.M)
-    assert n == 1
-    text, n = re.subn(r"^grid_step_deg = [0-9.]+", "grid_step_deg = 8.0", text, flags=re.M)
     assert n == 1
     text = text.replace("[design.solver]\n", "[design.solver]\nmax_iter = 300\n")
     out = solve_problem(_problem(text), progress=False)

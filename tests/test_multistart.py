@@ -1,6 +1,5 @@
 """Global-optimality evidence: the design NLP from spread starts reaches one optimum."""
 
-import re
 import tomllib
 
 import numpy as np
@@ -9,16 +8,12 @@ import pytest
 from balancecam.optimize.multistart import multistart, spread_starts
 from balancecam.optimize.solve import design_variables
 from balancecam.problem import problem_from_dict
-from _coarse import PROBLEMS, coarse_optimal_text
+from _coarse import PROBLEMS, VERY_COARSE, coarse_optimal_text
 
 
 def very_coarse_problem():
     """gx120_optimal on a 24-node lift and an 8° NLP grid (same physics, a few seconds per solve)."""
-    text = coarse_optimal_text()
-    text, n = re.subn(r"^nodes = 36", "nodes = 24", text, flags=re.M)
-    assert n == 1
-    text, n = re.subn(r"^grid_step_deg = [0-9.]+", "grid_step_deg = 8.0", text, flags=re.M)
-    assert n == 1
+    text = coarse_optimal_text(VERY_COARSE)
     return problem_from_dict(tomllib.loads(text), name="very_coarse", path=PROBLEMS / "gx120_optimal.toml")
 
 
