@@ -480,13 +480,27 @@ def test_infeasible_problem_names_registry_groups():
     text, n = re.subn(r"^max_outer_radius_m = [0-9.]+", "max_outer_radius_m = 0.010", text, flags=re.M)
     assert n == 1
     text = text.replace("[design.solver]\n", "[design.solver]\nmax_iter = 300\n")
-    out = solve_problem(_problem(text), progress=False)
+    problem = _problem(text)
+    out = solve_problem(problem, progress=False)
     assert out.status == "infeasible", out.nlp.solver_status
     conflicts = out.nlp.conflicts
     assert conflicts
     names = {SUFFIX.sub("", k) for k in conflicts}
     assert names <= set(cons.BY_NAME), names - set(cons.BY_NAME)
     assert names & {"max_outer_radius_m", "min_hub_web_m"}
+    # Stated in the constraints' own units on the closest design (checked): the outer
+    # radius is at least the base circle's, so outer − 10 mm plus the web's shortfall is
+    # at least hub + web − 10 mm = 10.8 + 4 − 10 = 4.8 mm, whatever the compromise.
+    rep = out.conflicts
+    assert set(rep) == set(conflicts)
+    excess = {rep[g]["constraint"]: rep[g]["excess"] for g in rep if "excess" in rep[g]}
+    assert excess.keys() & {"max_outer_radius_m", "min_hub_web_m"}, rep
+    assert all(rep[g]["unit"] == "m" for g in rep if rep[g]["constraint"] in ("max_outer_radius_m", "min_hub_web_m"))
+    total = sum(max(excess.get(n, 0.0), 0.0) for n in ("max_outer_radius_m", "min_hub_web_m"))
+    cam = problem.mechanism.cam
+    hub = 0.5 * cam.bore_diameter_m + cam.keyway_depth_m
+    assert hub + problem.design.constraints.min_web_m == pytest.approx(0.0148, abs=1e-9)
+    assert total >= hub + problem.design.constraints.min_web_m - 0.010 - 1e-5, (total, rep)
 
 
 # ---------------------------------------------------------------------------

@@ -249,14 +249,16 @@ def test_dask_cluster_gives_the_in_process_numbers(coarse_front, two_point_front
 
 
 def test_every_objective_overrides_a_limit_the_nlp_and_the_check_both_know():
-    # The ε level goes to the NLP envelope and to the verification limits by
-    # the same field name; a rename on either side would silently drop it.
+    # The ε level is a design.constraints key, which the NLP (through the
+    # registry row whose limit it is) and the check both read; a rename on
+    # either side would silently drop it.
     import dataclasses
 
+    from balancecam.constraints import REGISTRY
     from balancecam.optimize.config import ConstraintsConfig
-    from balancecam.optimize.nlp import Envelope
+    from balancecam.optimize.nlp import _limit_field
 
-    env_fields = {f.name for f in dataclasses.fields(Envelope)}
     lim_fields = {f.name for f in dataclasses.fields(ConstraintsConfig)}
+    row_limits = {_limit_field(c) for c in REGISTRY}
     for obj in pareto.OBJECTIVES.values():
-        assert obj.override in env_fields and obj.override in lim_fields, obj
+        assert obj.override in lim_fields and obj.override in row_limits, obj

@@ -107,7 +107,15 @@ def test_failed_design_gets_a_report(tmp_path):
     (tmp_path / "design.json").write_text(json.dumps(rec))
     write_report(tmp_path)
     md = (tmp_path / "report.md").read_text()
-    assert "No design: the constraints cannot all hold." in md and "| pressure_angle | 0.31 |" in md
+    assert "No design: the constraints cannot all hold." in md and "| pressure_angle | n/a | n/a | slack 0.31 (row units) |" in md
+    # a checked conflict is stated in its constraint's display unit
+    rec["conflicts"] = {"max_outer_radius_m": {"slack": 4.1, "constraint": "max_outer_radius_m", "value": 0.0148,
+                                               "limit": 0.0099, "nominal_limit": 0.010, "kind": "max", "unit": "m",
+                                               "show_unit": "mm", "show_factor": 1e3, "at": "", "excess": 0.0048}}
+    (tmp_path / "design.json").write_text(json.dumps(rec))
+    write_report(tmp_path)
+    md = (tmp_path / "report.md").read_text()
+    assert "| max_outer_radius_m | 14.8 mm | ≤ 10 mm | 4.8 mm |" in md
 
 
 def test_verdict_is_the_worst_of_checks_and_warnings():

@@ -36,9 +36,10 @@ def record_of(problem, out):
              "omega_max_rad_s": out.bound.omega_max_rad_s, "seconds": out.bound.seconds}
     if out.status != "optimal":
         record = {"problem": problem.name, "status": out.status, "solver": solver, "bound": bound,
-                  "conflicts": res.conflicts,
-                  "message": ("the constraints cannot all hold: the slack-relaxed problem needs the slack listed "
-                              "under 'conflicts' on each group (in the group's row units: 1 is the size of the limit itself)"
+                  "conflicts": out.conflicts,
+                  "message": ("the constraints cannot all hold: 'conflicts' lists each conflicting group with the "
+                              "value its constraint takes on the closest design (the slack-relaxed NLP's solution, "
+                              "checked), its limit and the excess, in the constraint's unit"
                               if out.status == "infeasible" else f"IPOPT did not converge: {res.solver_status}")}
         return record
     x = res.x

@@ -76,6 +76,28 @@ THESIS_GX120 = {"stock_velocity_std_rad_s": 3.58, "experimental_velocity_std_rad
                 "simulated_velocity_std_rad_s": 1.56}
 
 
+def conflict_rows(conflicts: dict) -> list[tuple[str, str, str, str]]:
+    """(group, value on the closest design, limit, excess) of a record's ``conflicts``, in display units.
+
+    Each entry is :func:`balancecam.optimize.solve.conflict_report`'s; where
+    the check could not report the constraint, the row gives the relaxed
+    NLP's slack (dimensionless row units, 1 = the size of the limit).
+    """
+    rows = []
+    for group, item in conflicts.items():
+        if not isinstance(item, dict):   # a record written before the conflicts were checked
+            item = {"slack": item}
+        if item.get("value") is None:
+            rows.append((group, "n/a", "n/a", f"slack {_fmt(item.get('slack'))} (row units)"))
+            continue
+        unit, f = item["show_unit"], item["show_factor"]
+        at = f" at {item['at']}" if item.get("at") else ""
+        rows.append((group, f"{_fmt(item['value'], f)} {unit}{at}".strip(),
+                     f"{'≤' if item['kind'] == 'max' else '≥'} {_fmt(item['nominal_limit'], f)} {unit}".strip(),
+                     f"{_fmt(item['excess'], f)} {unit}".strip()))
+    return rows
+
+
 def _fmt(v, scale=1.0, digits=4) -> str:
     if v is None:
         return "n/a"
@@ -262,8 +284,8 @@ def report_blocks(record: dict, folder: Path) -> list:
         blocks.append(("p", f"No design: {r.get('message', 'the solver did not return one')}."))
         conf = r.get("conflicts") or {}
         if conf:
-            blocks.append(_table(("conflicting constraint group", "slack needed (row units, 1 = the limit itself)"),
-                                 [(k, _fmt(v)) for k, v in conf.items()]))
+            blocks.append(_table(("conflicting constraint group", "value on the closest design", "limit",
+                                  "excess"), conflict_rows(conf)))
         _solver_blocks(blocks, r)
         return blocks
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..report import conflict_rows
 
 
 def register(subparsers):
@@ -43,8 +44,8 @@ def run(args) -> int:
         return 1
     if outcome.status != "optimal":
         print(f"{problem.name}: {outcome.status} ({record['solver']['status']})", file=sys.stderr)
-        for name, slack in (record.get("conflicts") or {}).items():
-            print(f"  conflicting constraint group: {name} (needs slack {slack:.4g})", file=sys.stderr)
+        for group, value, limit, excess in conflict_rows(record.get("conflicts") or {}):
+            print(f"  conflicting: {group}: {value} against {limit} (excess {excess})", file=sys.stderr)
         print(f"wrote {out}/design.json")
         return 1
     m, ver = record["metrics"], record["verification"]

@@ -81,7 +81,48 @@ class EngineTorque:
 
 @dataclasses.dataclass(frozen=True)
 class Envelope:
-    """Fixed parameters of the mechanism and the constraint limits (SI)."""
+    """What the NLP holds fixed: the mechanism's parameters, its hardware and its limits (SI).
+
+    Built from the problem's ``[mechanism]`` and ``[design]`` sections by
+    :func:`balancecam.optimize.solve.envelope`; the limits are the config
+    object itself (``limits``), not copies of its fields.
+
+    Attributes
+    ----------
+    roller_radius_m : float
+        Roller radius R_r [m] (``mechanism.cam.roller_radius_m``).
+    offset_m : float
+        Follower offset e [m] (``mechanism.cam.offset_m``).
+    phase_rad : float
+        Cam mounting phase: cam angle at crank 0 [rad] (``mechanism.cam.phase_deg``).
+    follower_mass_kg : float
+        Follower and roller mass [kg] (``mechanism.follower.mass_kg``).
+    guide_spacing_m, guide_overhang_m : float
+        Support spacing b and roller overhang a0 at zero lift [m] (``mechanism.follower``).
+    mu_bushing, mu_guide : float
+        Friction coefficients μ_A, μ_B of the supports [-] (Eq. 114–115).
+    added_inertia_kg_m2 : float
+        Gears and cam hub referred to the crank [kg m²] (the plate's own inertia follows the lift).
+    material, ends, end_support : str
+        Spring material key, end type and end condition (``mechanism.spring``).
+    peened : bool
+        Shot-peened spring (fatigue data).
+    rate_override_N_per_m : float
+        A measured spring rate (``mechanism.spring.rate_N_per_m``) replacing
+        Eq. 47's rate from the geometry; 0 uses Eq. 47 [N/m].
+    gear_ratio : float
+        Crank turns per cam turn [-].
+    limits : balancecam.optimize.config.ConstraintsConfig
+        ``[design.constraints]``: every limit the registry reads.
+    hardware : balancecam.constraints.Hardware
+        Roller bearing, plate, hub, gears and guides.
+    max_harmonic : int
+        Lift band limit H (``design.lift.max_harmonic``; 0 = nodes / 2) [-].
+    range_omega_rad_s : tuple of float
+        Crank speeds at both ends of the speed range, where every load is held [rad/s].
+    backoff : float
+        Solver back-off fraction on top of ``limits.limit_margin`` [-].
+    """
 
     roller_radius_m: float
     offset_m: float
@@ -91,37 +132,18 @@ class Envelope:
     guide_overhang_m: float
     mu_bushing: float
     mu_guide: float
-    added_inertia_kg_m2: float       # gears + cam, referred to the crank
+    added_inertia_kg_m2: float
     material: str
     ends: str
     end_support: str
     peened: bool
-    rate_override_N_per_m: float     # 0 = from geometry (Eq. 47)
-    # limits
-    max_pressure_angle_rad: float
-    min_surface_curvature_radius_m: float
-    max_outer_radius_m: float
-    min_surface_radius_m: float
-    min_contact_force_N: float
-    min_friction_margin: float
-    static_safety_factor: float
-    stress_correction: str
-    fatigue_safety_factor: float
-    fatigue_criterion: str
-    buckling_safety_factor: float
-    clash_allowance: float
-    min_spring_index: float
-    max_spring_index: float
-    min_surge_ratio: float
-    max_friction_loss_J: float
-    max_spring_mass_kg: float = math.inf
-    zero_lift_at_crank_zero: bool = False
-    gear_ratio: float = 2.0
-    limits: object = None            # ConstraintsConfig: the registry's limits
-    hardware: object = None          # constraints.Hardware
-    max_harmonic: int = 0            # lift band limit (0 = nodes / 2)
-    range_omega_rad_s: tuple = ()    # crank speeds at both ends of the speed range [rad/s]
-    backoff: float = 0.0             # solver back-off fraction on top of limits.limit_margin
+    rate_override_N_per_m: float
+    gear_ratio: float
+    limits: object
+    hardware: object
+    max_harmonic: int
+    range_omega_rad_s: tuple
+    backoff: float
 
 
 @dataclasses.dataclass(frozen=True)
@@ -697,6 +719,7 @@ class NLPResult:
     conflicts: dict | None = None   # group → slack needed (infeasible problems)
     start: "Start | None" = None    # primal–dual start for a neighbour of the same structure
     attempts: str = "cold"          # "warm": the warm attempt converged; "cold": the cold solve was needed
+    compromise: "NLPResult | None" = None   # infeasible: the slack-relaxed solution (the closest design)
 
 
 class _Progress(ca.Callback):
@@ -1017,7 +1040,11 @@ def solve(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         acceptable level) *and* every constraint group holds to 1e-6;
         ``"infeasible"`` when the slack-relaxed problem needs positive slack
         (``conflicts`` lists the groups and the slack each needs, in the
-        group's scaled units); ``"failed"`` otherwise, with IPOPT's status.
+        group's dimensionless row units, and ``compromise`` is the
+        slack-relaxed solution: the design closest to feasible, which
+        :func:`balancecam.optimize.solve.solve_problem` checks to state each
+        conflict in its constraint's own units); ``"failed"`` otherwise, with
+        IPOPT's status.
     """
     parameters = dict(parameters or {})
     names = tuple(sorted(parameters))
@@ -1031,9 +1058,10 @@ def solve(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     Bs, objs, groups = fb.builder, fb.objective, fb.slack_groups
     sol_s, stats_s, sec_s = solve_built(Bs, objs, dataclasses.replace(settings, max_iter=max(settings.max_iter, 500)),
                                         label + ":feasibility")
-    xs = Bs.split_x(np.asarray(sol_s["x"]).ravel())
+    compromise = _result(Bs, fb.outputs, sol_s, stats_s, sec_s, "compromise")
+    xs = compromise.x
     conflicts = {n: float(xs[f"slack_{n}"][0]) for n in groups if xs[f"slack_{n}"][0] > 1e-6}
     feas_ok = str(stats_s.get("return_status")) in _OK_STATUSES
     status = "infeasible" if feas_ok and conflicts else "failed"
     return dataclasses.replace(res, status=status, seconds=res.seconds + sec_s, conflicts=conflicts or None,
-                               start=None)
+                               start=None, compromise=compromise if status == "infeasible" else None)

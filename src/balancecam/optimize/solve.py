@@ -15,10 +15,11 @@ import sys
 import numpy as np
 
 from .. import spring as sp
-from ..constraints import hardware_from_config
+from ..constraints import BY_NAME, hardware_from_config
 from ..design import Mechanism, evaluate, gear_inertia, mechanism_from_problem
 from ..dynamics import periodic_speed
 from ..engine.model import run_engine
+from ..mechanism import follower_effective_mass, guide_friction_factor
 from ..errors import UserError
 from .bound import BoundResult, convex_bound, spring_energy_capacity
 from .config import VARIABLES, DesignConfig
@@ -39,6 +40,7 @@ class SolveOutcome:
     settings: NLPSettings
     scenarios: list = dataclasses.field(default_factory=list)   # per operating point × phase: dicts
     evaluation_index: int = 0    # which NLP scenario ``evaluation`` checks (first point, nominal phase)
+    conflicts: dict | None = None  # infeasible: each conflicting group in its constraint's units (conflict_report)
 
     def __repr__(self) -> str:
         std = (self.evaluation.metrics["residual_velocity_std_rad_s"] if self.evaluation is not None else None)
@@ -108,10 +110,10 @@ def range_omegas(problem, operating_rpm) -> tuple:
 
 
 def envelope(problem, gear_ratio: float, operating_rpm=None) -> Envelope:
-    m, c = problem.mechanism, problem.design.constraints
+    """The NLP's fixed parameters and limits from the problem's ``[mechanism]`` and ``[design]``."""
+    m = problem.mechanism
     if operating_rpm is None:
         operating_rpm = [sc.speed_rpm for sc in problem.design.scenarios] or [problem.engine.speed_rpm]
-    hub = 0.5 * m.cam.bore_diameter_m + m.cam.keyway_depth_m + c.min_web_m
     return Envelope(
         roller_radius_m=m.cam.roller_radius_m, offset_m=m.cam.offset_m, phase_rad=math.radians(m.cam.phase_deg),
         follower_mass_kg=m.follower.mass_kg, guide_spacing_m=m.follower.guide_spacing_m,
@@ -119,17 +121,9 @@ def envelope(problem, gear_ratio: float, operating_rpm=None) -> Envelope:
         mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
         material=m.spring.material, ends=m.spring.ends, end_support=m.spring.end_condition,
         peened=m.spring.peened, rate_override_N_per_m=m.spring.rate_N_per_m,  # a measured rate overrides Eq. 47
-        max_pressure_angle_rad=math.radians(c.max_pressure_angle_deg),
-        min_surface_curvature_radius_m=c.min_surface_curvature_radius_m, max_outer_radius_m=c.max_outer_radius_m,
-        min_surface_radius_m=hub, min_contact_force_N=c.min_contact_force_N, min_friction_margin=c.min_friction_margin,
-        static_safety_factor=c.static_safety_factor, stress_correction=c.stress_correction,
-        fatigue_safety_factor=c.fatigue_safety_factor, fatigue_criterion=c.fatigue_criterion,
-        buckling_safety_factor=c.buckling_safety_factor, clash_allowance=c.clash_allowance,
-        min_spring_index=c.min_spring_index, max_spring_index=c.max_spring_index, min_surge_ratio=c.min_surge_ratio,
-        max_friction_loss_J=c.max_friction_loss_J, max_spring_mass_kg=c.max_spring_mass_kg,
-        zero_lift_at_crank_zero=c.zero_lift_at_crank_zero, gear_ratio=gear_ratio, limits=c,
-        hardware=hardware_from_config(m, gear_ratio), max_harmonic=problem.design.lift.max_harmonic,
-        range_omega_rad_s=range_omegas(problem, operating_rpm), backoff=problem.design.solver.constraint_backoff)
+        gear_ratio=gear_ratio, limits=problem.design.constraints, hardware=hardware_from_config(m, gear_ratio),
+        max_harmonic=problem.design.lift.max_harmonic, range_omega_rad_s=range_omegas(problem, operating_rpm),
+        backoff=problem.design.solver.constraint_backoff)
 
 
 #: Limit keys a sweep varies (the Pareto objectives' budgets): NLP parameters, not rebuilt per
@@ -140,10 +134,13 @@ PARAMETER_KEYS = {"max_friction_loss_J": 1e3, "max_spring_mass_kg": 1e3, "max_ou
 
 
 def with_overrides(env: Envelope, overrides: dict | None) -> Envelope:
-    """The envelope with limit overrides (Pareto ε levels), applied to its fields and its registry limits."""
+    """The envelope with ``design.constraints`` overrides (a Pareto sweep's ε levels) applied to its limits."""
     if not overrides:
         return env
-    return dataclasses.replace(env, **overrides, limits=dataclasses.replace(env.limits, **overrides))
+    unknown = sorted(set(overrides) - {f.name for f in dataclasses.fields(env.limits)})
+    if unknown:
+        raise ValueError(f"limit overrides {unknown} are not keys of design.constraints")
+    return dataclasses.replace(env, limits=dataclasses.replace(env.limits, **overrides))
 
 
 _BOUNDS: dict = {}
@@ -169,26 +166,28 @@ def bound_for(engine: EngineTorque, env: Envelope, variables: dict, settings: NL
 
 
 def _bound(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings, omega_max: float) -> BoundResult:
-    v = variables
+    v, lim = variables, env.limits
     cap, f_max = spring_energy_capacity(env.material, (v["wire_diameter_m"].lower, v["wire_diameter_m"].upper),
                                         (v["mean_diameter_m"].lower, v["mean_diameter_m"].upper),
-                                        v["active_coils"].upper, env.max_spring_index, env.static_safety_factor,
-                                        env.fatigue_safety_factor, env.fatigue_criterion, env.peened,
-                                        env.stress_correction)
-    tmax = math.tan(env.max_pressure_angle_rad)
+                                        v["active_coils"].upper, lim.max_spring_index, lim.static_safety_factor,
+                                        lim.fatigue_safety_factor, lim.fatigue_criterion, env.peened,
+                                        lim.stress_correction)
+    tmax = math.tan(math.radians(lim.max_pressure_angle_deg))
     r_max = v["base_radius_m"].upper + settings.lift_upper_m
     g = engine.gear_ratio
     rate = f_max * tmax * r_max / g
-    a_max = env.guide_overhang_m - settings.lift_lower_m
-    kappa_max = (env.mu_bushing * (a_max + env.guide_spacing_m) + env.mu_guide * a_max) / env.guide_spacing_m
+    # the largest guide friction factor: the longest overhang, at the lowest lift
+    kappa_max = float(guide_friction_factor(settings.lift_lower_m, env.guide_spacing_m, env.guide_overhang_m,
+                                            env.mu_bushing, env.mu_guide))
     d, D, Na = v["wire_diameter_m"].upper, v["mean_diameter_m"].upper, v["active_coils"].upper
-    m_max = env.follower_mass_kg + float(sp.wire_mass(d, D, Na, sp.get_material(env.material).density_kg_m3)) / 3.0
+    m_max = follower_effective_mass(env.follower_mass_kg,
+                                    float(sp.wire_mass(d, D, Na, sp.get_material(env.material).density_kg_m3)))
     k_cap = 0.5 * m_max * (omega_max * tmax * r_max / g) ** 2
     I = engine.inertia_kg_m2 + env.added_inertia_kg_m2
     return convex_bound(engine.theta_rad, engine.torque(engine.omega_mean_rad_s), I, omega_max,
                         energy_capacity_J=cap, energy_rate_J_per_rad=rate, kinetic_capacity_J=k_cap,
                         dissipation_rate_J_per_rad=kappa_max * tmax * rate,
-                        friction_budget_J=env.max_friction_loss_J)
+                        friction_budget_J=lim.max_friction_loss_J)
 
 
 def warm_start(bound: BoundResult, engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings,
@@ -419,7 +418,58 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                                 "all_constraints_satisfied": all(c["satisfied"] for c in evj.constraints.values()),
                                 "violated": [n for n, c in evj.constraints.items() if not c["satisfied"]]})
                 k += 1
-    return SolveOutcome(res.status, res, bnd, mech, ev, cycle, eng, variables, settings, records, ev_index)
+    conflicts = None
+    if res.status == "infeasible":
+        log(f"[{problem.name}] infeasible: checking the closest design (the slack-relaxed solution) ...")
+        conflicts = conflict_report(problem, res, cycle, dataclasses.replace(problem.design.constraints,
+                                                                           **(overrides or {})))
+    return SolveOutcome(res.status, res, bnd, mech, ev, cycle, eng, variables, settings, records, ev_index,
+                        conflicts)
+
+
+def _registry_name(group: str) -> str:
+    """The registry constraint of an NLP row group (``name``, ``name@3600rpm``, ``name_1`` for scenario 1)."""
+    base = group.split("@", 1)[0]
+    if base in BY_NAME:
+        return base
+    stem, _, tail = base.rpartition("_")
+    return stem if tail.isdigit() and stem in BY_NAME else base
+
+
+def conflict_report(problem, res: NLPResult, cycle, limits) -> dict:
+    """Each conflicting constraint group in its own units, from the closest design.
+
+    The slack-relaxed NLP's solution (``res.compromise``) is the design that
+    violates the constraints least (in the rows' dimensionless units); it is
+    built and checked like a design, and each conflicting group is reported
+    with that check's value and limit of its constraint.
+
+    Returns
+    -------
+    dict
+        group → ``slack`` (the row units' slack the relaxed NLP needed) and,
+        where the check reports the constraint, ``constraint``, ``value``,
+        ``limit``, ``nominal_limit``, ``excess`` (how far the value is past
+        the nominal limit, > 0 violated) in ``unit``, ``show_unit`` /
+        ``show_factor`` for display, and ``at`` (the state it was worst in).
+    """
+    out = {group: {"slack": slack, "constraint": _registry_name(group)} for group, slack in res.conflicts.items()}
+    try:
+        mech = mechanism_from_result(problem, res.compromise, cycle.gear_ratio)
+        checked = evaluate(cycle, mech, limits).constraints
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:  # the closest design may not simulate
+        for item in out.values():
+            item["note"] = f"the closest design could not be checked: {exc}"
+        return out
+    for item in out.values():
+        rec = checked.get(item["constraint"])
+        if rec is None or rec["value"] is None:
+            continue
+        excess = (rec["value"] - rec["nominal_limit"]) if rec["kind"] == "max" else (rec["nominal_limit"] - rec["value"])
+        item.update({k: rec[k] for k in ("value", "limit", "nominal_limit", "kind", "unit", "show_unit",
+                                         "show_factor", "at")})
+        item["excess"] = float(excess)
+    return out
 
 
 def mechanism_from_result(problem, res: NLPResult, gear_ratio: float) -> Mechanism:
