@@ -43,6 +43,7 @@ from .. import constraints as cons
 from .. import spring as sp
 from ..mechanism import follower_effective_mass
 from ..cam import PeriodicSpline, construction_lift, construction_residuals
+from ..errors import UserError
 from .lift import LiftBasis
 
 SPRING_VARIABLES = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m", "preload_N")
@@ -288,9 +289,187 @@ def full_coefficients(reduced, nodes: int, max_harmonic: int) -> np.ndarray:
     return out
 
 
-def _construction_lift(B, eng: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings, x: dict,
-                       init: dict) -> dict:
-    r"""The ``construction`` lift family: the thesis' construction (Eq. 102–107) as rows of the NLP.
+# ---------------------------------------------------------------------------
+# the NLP, built in named steps
+# ---------------------------------------------------------------------------
+
+#: Scale references of the NLP's variables and rows, in each quantity's own unit: a variable
+#: is solved as value / ref and a row of equations written as residual / ref, so both are
+#: O(1) for IPOPT. (The registry's inequality rows are dimensionless by construction:
+#: :meth:`balancecam.constraints.Constraint.margin_rows`.)
+REF = {
+    "lift_m": 1e-3,                          # lift, its range, the construction's points [m]
+    "lift_slope_m_per_rad": 1e-2,            # ds/dφ [m/rad]
+    "lift_curvature_m_per_rad2": 1e-1,       # d²s/dφ² [m/rad²]
+    "construction_residual_N_m": 0.1,        # the construction's Euler steps (Eq. 106) [N m]
+    "omega_dev_rad_s": 1.0,                  # crank speed deviation [rad/s]
+    "omega_dev_cumsum": 10.0,                # its running sum [rad/s]
+    "dynamics_N_m": 1.0,                     # the periodic dynamics rows [N m]
+    "variance_sum": 10.0,                    # Σ Δω² [rad²/s²]
+    "friction_sum_J": 0.01,                  # Σ friction torque × step [J]
+    "plate_r4_sum_m4": 1e-3,                 # Σ r⁴ of the plate outline [m⁴] (× 1e-3 of the sum's size)
+    "plate_r3_sum_m3": 1e-4,                 # Σ r³ cos/sin φ [m³]
+    "roller_life_sum": 1e2,                  # Σ (N/C)³ ω_roller [rad/s]
+    "pv_sum_N_m_s": 1e4,                     # Σ |R v| [N m/s]
+}
+
+
+@dataclasses.dataclass
+class _Context:
+    """What every build step reads and writes: the builder, the inputs, the limits and the row helpers."""
+
+    B: _Builder
+    env: Envelope
+    variables: dict
+    settings: NLPSettings
+    init: dict
+    lim: object            # design.constraints with the NLP parameters' symbols substituted
+    psyms: dict            # limit key → its parameter symbol
+    fraction: float        # limit margin + back-off
+    slack: bool
+    theta: np.ndarray      # the crank grid [rad]
+    gear_ratio: float
+    slacks: list = dataclasses.field(default_factory=list)
+
+    @property
+    def N(self) -> int:
+        return self.theta.size
+
+    @property
+    def h(self) -> float:
+        return float(self.theta[1] - self.theta[0])
+
+    @property
+    def cam_step(self) -> float:
+        return self.h / self.gear_ratio
+
+    def scalar(self, name):
+        """A scalar design variable with its bounds, start and scale reference (a fixed one by lb = ub)."""
+        v = self.variables[name]
+        x0 = self.init.get(name, v.value)
+        if v.fixed:
+            return self.B.var(name, 1, v.value, v.value, v.value, v.ref)
+        return self.B.var(name, 1, v.lower, v.upper, min(max(x0, v.lower), v.upper), v.ref)
+
+    def ineq(self, name, expr):
+        """Rows ``expr ≥ 0``; in the feasibility version each group gets one non-negative slack."""
+        expr = ca.vec(ca.vertcat(expr))
+        if self.slack:
+            sl = self.B.var(f"slack_{name}", 1, 0.0, np.inf, 0.0, 1.0)
+            self.slacks.append((name, sl))
+            expr = expr + sl
+        self.B.con(name, expr)
+
+    def impose(self, cst, q, tag=""):
+        """The registry constraint ``cst``'s rows on the quantities ``q``, its limit tightened."""
+        # a parameter arrives tightened (PreparedNLP.solve: the numeric rule, as for a number)
+        L = cons.limit_of(cst, q, self.lim, 0.0 if _limit_field(cst) in self.psyms else self.fraction)
+        rows = cst.margin_rows(q, L)
+        if cst.equality:
+            self.B.con(cst.name + tag, rows, 0.0, 0.0)
+        else:
+            self.ineq(cst.name + tag, rows)
+
+
+@dataclasses.dataclass
+class LiftRows:
+    """The cam's lift as the NLP holds it, and what the later steps need of it.
+
+    Attributes
+    ----------
+    s, s_phi, s_phi2 : casadi.SX
+        Lift [m], slope [m/rad] and curvature [m/rad²] at the grid's cam angles (variables).
+    start : ndarray
+        The lift's start on the grid [m].
+    amplitudes : list of casadi.SX
+        Harmonic amplitudes n = 1..H [m] for the surge bound.
+    top_harmonic : int
+        H, the highest harmonic the surge ratio is held against.
+    lift_zero : casadi.SX
+        Lift at crank 0 [m].
+    band : ndarray
+        Retained coefficient indices of the nodes family (empty for the construction).
+    outputs : dict
+        The family's named outputs (``construction_*``).
+    """
+
+    s: object
+    s_phi: object
+    s_phi2: object
+    start: np.ndarray
+    amplitudes: list
+    top_harmonic: int
+    lift_zero: object
+    band: np.ndarray
+    outputs: dict
+
+    def shifted(self, phase_offset: float, cam_step: float):
+        """(s, s_φ, s_φφ) at the grid's cam angles shifted by ``phase_offset`` (a whole number of cam steps)."""
+        m = int(round(phase_offset / cam_step))
+        if abs(m * cam_step - phase_offset) > 1e-9:
+            raise ValueError(f"phase error {math.degrees(phase_offset):g}° is not a multiple of the NLP's cam "
+                             f"grid step {math.degrees(cam_step):g}°")
+        if m == 0:
+            return self.s, self.s_phi, self.s_phi2
+        idx = ((np.arange(self.s.shape[0]) + m) % self.s.shape[0]).tolist()
+        return self.s[idx], self.s_phi[idx], self.s_phi2[idx]
+
+
+def _grid_lift(ctx: _Context, on_grid, start) -> tuple:
+    """The lift, slope and curvature on the grid as variables tied to ``on_grid`` (three expressions) by linear rows."""
+    B, N = ctx.B, ctx.N
+    s = B.var("lift_m", N, -np.inf, np.inf, start[0], REF["lift_m"])
+    s_phi = B.var("lift_slope_m_per_rad", N, -np.inf, np.inf, start[1], REF["lift_slope_m_per_rad"])
+    s_phi2 = B.var("lift_curvature_m_per_rad2", N, -np.inf, np.inf, start[2], REF["lift_curvature_m_per_rad2"])
+    B.con("lift_map", ca.vertcat((s - on_grid[0]) / REF["lift_m"], (s_phi - on_grid[1]) / REF["lift_slope_m_per_rad"],
+                                 (s_phi2 - on_grid[2]) / REF["lift_curvature_m_per_rad2"]), 0.0, 0.0)
+    return s, s_phi, s_phi2
+
+
+def _harmonic_amplitudes(coef, band_a, band_b) -> list:
+    """√(a_n² + b_n²) (smoothed at 0) for the coefficient index pairs ``band_a``, ``band_b`` (None: b_n = 0)."""
+    out = []
+    for ia, ib in zip(band_a, band_b):
+        bn = coef[ib] if ib is not None else 0.0
+        out.append(ca.sqrt(coef[ia] * coef[ia] + bn * bn + 1e-12))
+    return out
+
+
+def _lift_coefficients(ctx: _Context):
+    """Step 1a (nodes family): the band-limited Fourier coefficients of the node interpolant, and their start."""
+    settings, env = ctx.settings, ctx.env
+    band = _band(settings.nodes, env.max_harmonic)
+    nodes0 = np.asarray(ctx.init.get("lift_nodes", np.zeros(settings.nodes)), dtype=float)
+    c0 = (LiftBasis(settings.nodes, ctx.theta).analysis @ nodes0)[band]
+    c = ctx.B.var("lift_coefficients", band.size, -np.inf, np.inf, c0, REF["lift_m"])
+    return c, c0, band
+
+
+def _nodes_lift(ctx: _Context, x: dict, c, c0, band) -> LiftRows:
+    """Step 2 (nodes family): the lift smoothed by the box kernel of ``smoothing_window_deg``, on the grid.
+
+    The lift and its derivatives on the grid are variables of their own tied
+    by rows linear in the coefficients (cheap derivatives, sparse Hessian).
+    """
+    settings, env, g = ctx.settings, ctx.env, ctx.gear_ratio
+    K = settings.nodes // 2
+    H = K if env.max_harmonic <= 0 else min(env.max_harmonic, K)
+    F = LiftBasis(settings.nodes, ctx.theta).analysis
+    w_cam = x["smoothing_window_deg"] * (math.pi / 180.0) / g
+    w0 = math.radians(ctx.init.get("smoothing_window_deg", ctx.variables["smoothing_window_deg"].value)) / g
+    basis = LiftBasis(settings.nodes, ctx.theta / g + env.phase_rad)
+    hc = basis.kernel(w_cam)[band.tolist()] * c
+    start = basis.evaluate(np.linalg.solve(F, full_coefficients(c0, settings.nodes, env.max_harmonic)), w0)
+    E = [ca.DM(basis.synthesis(k)[:, band]) for k in range(3)]
+    s, s_phi, s_phi2 = _grid_lift(ctx, [ca.mtimes(E[k], hc) for k in range(3)], start)
+    ia = [int(np.nonzero(band == n)[0][0]) for n in range(1, H + 1)]
+    ib = [(lambda hit: int(hit[0]) if hit.size else None)(np.nonzero(band == K + n)[0]) for n in range(1, H + 1)]
+    lift_zero = ca.mtimes(ca.DM(LiftBasis(settings.nodes, np.array([env.phase_rad])).synthesis(0)[:, band]), hc)
+    return LiftRows(s, s_phi, s_phi2, start[0], _harmonic_amplitudes(hc, ia, ib), H, lift_zero, band, {})
+
+
+def _construction_lift(ctx: _Context, eng: EngineTorque, x: dict) -> LiftRows:
+    r"""Step 2 (construction family): the thesis' construction (Eq. 102–107) as rows of the NLP.
 
     The engine torque at the nominal speed, sampled every
     ``settings.construction_step_deg`` of crank, is smoothed by the moving
@@ -309,20 +488,15 @@ def _construction_lift(B, eng: EngineTorque, env: Envelope, variables: dict, set
     * with ``max_harmonic = 0``: the periodic cubic spline through the points,
       ``design-seed``'s lift law (the thesis' construction exactly).
 
-    Returns
-    -------
-    dict
-        ``s, s_phi, s_phi2`` (grid variables), ``s_init`` (their start), the
-        knots' Fourier coefficients ``knot_coefficients``, the harmonic
-        ``amplitudes`` n = 1..H for the surge bound (as the ``nodes`` family's;
-        the check adds every harmonic, damped), the surge ratio's harmonic ``H``
-        (``max_harmonic``, or N/2 − 1), ``banded``, ``lift_zero`` (lift at crank 0), and the outputs
-        ``knots_m``, ``closure_error_m``, ``torque_Nm`` (smoothed, mean-free).
+    The surge amplitudes are the whole spectrum when band-limited, and the
+    spline's (those of the points up to its small end attenuation) below H
+    otherwise. Outputs: ``construction_knots_m``, ``construction_closure_error_m``,
+    ``construction_torque_Nm`` (smoothed, mean-free) and
+    ``construction_harmonics_m`` (the points' Fourier coefficients).
     """
-    from ..errors import UserError
+    B, env, settings, variables = ctx.B, ctx.env, ctx.settings, ctx.variables
     g = eng.gear_ratio
     th = eng.theta_rad
-    N = th.size
     grid_deg = math.degrees(th[1] - th[0])
     step = settings.construction_step_deg
     stride, nc = step / grid_deg, 360.0 * g / step
@@ -343,7 +517,7 @@ def _construction_lift(B, eng: EngineTorque, env: Envelope, variables: dict, set
 
     def start(name):
         v = variables[name]
-        return v.value if v.fixed else min(max(float(init.get(name, v.value)), v.lower), v.upper)
+        return v.value if v.fixed else min(max(float(ctx.init.get(name, v.value)), v.lower), v.upper)
 
     x0 = {name: start(name) for name in SPRING_VARIABLES + ("smoothing_window_deg",)}
     k0 = float(spring_quantities(x0, env, nominal_d)["rate"])
@@ -352,16 +526,17 @@ def _construction_lift(B, eng: EngineTorque, env: Envelope, variables: dict, set
     knots0 = np.asarray(con0["knots_m"], dtype=float)
     # the Euler steps as rows (sparse: each step ties two neighbouring lifts), s_0 = 0
     lift0 = np.asarray(con0["lift_m"], dtype=float)
-    steps = B.var("construction_lift_m", nc, -np.inf, np.inf, lift0[1:], 1e-3)
+    steps = B.var("construction_lift_m", nc, -np.inf, np.inf, lift0[1:], REF["lift_m"])
     lift = [0.0] + [steps[i] for i in range(nc)]
     B.con("construction", ca.vertcat(*construction_residuals(lift, con["torque_cam_Nm"], k, x["preload_N"],
-                                                                con["cam_step_rad"])) * 10.0, 0.0, 0.0)
+                                                                con["cam_step_rad"])) / REF["construction_residual_N_m"],
+          0.0, 0.0)
     closure = steps[nc - 1]
     knots = ca.vertcat(0.0, steps[:nc - 1] - closure * (np.arange(1, nc) / nc))   # the linear detrend
     # the points' Fourier coefficients (trigonometric interpolant), linear rows: a sparse Hessian
     Fk = LiftBasis(nc, np.zeros(1)).analysis
-    coef = B.var("construction_harmonics_m", nc, -np.inf, np.inf, Fk @ knots0, 1e-3)
-    B.con("construction_harmonics", (coef - ca.mtimes(ca.DM(Fk), knots)) * 1e3, 0.0, 0.0)
+    coef = B.var("construction_harmonics_m", nc, -np.inf, np.inf, Fk @ knots0, REF["lift_m"])
+    B.con("construction_harmonics", (coef - ca.mtimes(ca.DM(Fk), knots)) / REF["lift_m"], 0.0, 0.0)
     K = nc // 2
     banded = 0 < env.max_harmonic < K
     H = env.max_harmonic if banded else K - 1
@@ -382,45 +557,212 @@ def _construction_lift(B, eng: EngineTorque, env: Envelope, variables: dict, set
         spline = PeriodicSpline.uniform(nc)
         A, C = spline.knot_system()
         m0 = np.linalg.solve(A, C @ knots0)
-        m = B.var("construction_knot_curvature_m_per_rad2", nc, -np.inf, np.inf, m0, 1e-1)
-        B.con("construction_spline", (ca.mtimes(ca.DM(A), m) - ca.mtimes(ca.DM(C), knots)) * 10.0, 0.0, 0.0)
+        m = B.var("construction_knot_curvature_m_per_rad2", nc, -np.inf, np.inf, m0,
+                  REF["lift_curvature_m_per_rad2"])
+        B.con("construction_spline", (ca.mtimes(ca.DM(A), m) - ca.mtimes(ca.DM(C), knots))
+              / REF["lift_curvature_m_per_rad2"], 0.0, 0.0)
         Y, Q = spline.local_matrices(phi)
         s_init = [Y[j] @ knots0 + Q[j] @ m0 for j in range(3)]
         on_grid = [ca.mtimes(ca.sparsify(ca.DM(Y[j])), knots)
                    + ca.mtimes(ca.sparsify(ca.DM(Q[j])), m) for j in range(3)]
         Yz, Qz = spline.local_matrices(np.array([env.phase_rad]))
         lift_zero = ca.mtimes(ca.DM(Yz[0]), knots) + ca.mtimes(ca.DM(Qz[0]), m)
-    s = B.var("lift_m", N, -np.inf, np.inf, s_init[0], 1e-3)
-    s_phi = B.var("lift_slope_m_per_rad", N, -np.inf, np.inf, s_init[1], 1e-2)
-    s_phi2 = B.var("lift_curvature_m_per_rad2", N, -np.inf, np.inf, s_init[2], 1e-1)
-    B.con("lift_map", ca.vertcat((s - on_grid[0]) * 1e3, (s_phi - on_grid[1]) * 1e2, (s_phi2 - on_grid[2]) * 1e1),
-          0.0, 0.0)
-    # harmonic amplitudes n = 1..H for the surge bound: the whole spectrum when band-limited;
-    # the spline's (those of the points up to its small end attenuation) below H otherwise
-    amps = [ca.sqrt(coef[n] * coef[n] + coef[K + n] * coef[K + n] + 1e-12) for n in range(1, H + 1)]
-    return {"s": s, "s_phi": s_phi, "s_phi2": s_phi2, "s_init": s_init[0], "knot_coefficients": coef,
-            "amplitudes": amps, "H": H, "lift_zero": lift_zero, "knots_m": knots, "banded": banded,
-            "closure_error_m": closure, "torque_Nm": con["torque_smoothed_Nm"]}
+    s, s_phi, s_phi2 = _grid_lift(ctx, on_grid, s_init)
+    amps = _harmonic_amplitudes(coef, list(range(1, H + 1)), [K + n for n in range(1, H + 1)])
+    outputs = {"construction_knots_m": knots, "construction_closure_error_m": closure,
+               "construction_torque_Nm": con["torque_smoothed_Nm"], "construction_harmonics_m": coef}
+    return LiftRows(s, s_phi, s_phi2, s_init[0], amps, H, lift_zero, np.zeros(0, dtype=int), outputs)
+
+
+def _lift_range(ctx: _Context, lift: LiftRows):
+    """Step 3: epigraph variables for the lift's smallest and largest value [m]."""
+    lo, hi = ctx.settings.lift_lower_m, ctx.settings.lift_upper_m
+    s_lo = ctx.B.var("lift_min_m", 1, lo, hi, min(lift.start.min(), 0.0), REF["lift_m"])
+    s_hi = ctx.B.var("lift_max_m", 1, lo, hi, max(lift.start.max(), 0.0), REF["lift_m"])
+    ctx.B.con("lift_range", ca.vertcat(lift.s - s_lo, s_hi - lift.s) / REF["lift_m"])
+    return s_lo, s_hi
+
+
+def _plate(ctx: _Context, x: dict, lift: LiftRows):
+    """Step 4: the cam plate's polar inertia [kg m²] and unbalance [kg m] from the lift, as running sums.
+
+    The outline is r = R0 + s − R_r (:func:`balancecam.elements.plate.polar_curve_properties`).
+    """
+    hw, env, lim = ctx.env.hardware, ctx.env, ctx.lim
+    rho_t = hw.cam_material.density_kg_m3 * x["plate_thickness_m"]
+    r_out = x["base_radius_m"] + lift.s - env.roller_radius_m
+    dphi = ctx.cam_step
+    plate_I = rho_t * 0.25 * dphi * ctx.B.running_sum("plate_r4_sum", r_out ** 4, REF["plate_r4_sum_m4"])
+    plate_I = plate_I - 0.5 * rho_t * math.pi * (0.5 * hw.bore_diameter_m) ** 4
+    unbalance = 0.0
+    if cons.is_limited(lim.max_shaking_force_N):
+        phi = ctx.theta / ctx.gear_ratio + env.phase_rad
+        mx = rho_t / 3.0 * dphi * ctx.B.running_sum("plate_r3cos_sum", r_out ** 3 * np.cos(phi), REF["plate_r3_sum_m3"])
+        my = rho_t / 3.0 * dphi * ctx.B.running_sum("plate_r3sin_sum", r_out ** 3 * np.sin(phi), REF["plate_r3_sum_m3"])
+        unbalance = ca.sqrt(mx * mx + my * my + 1e-12)
+    return plate_I, unbalance
+
+
+@dataclasses.dataclass
+class _Operating:
+    """Step 5's outputs, one entry per operating point."""
+
+    variances: list        # crank-angle mean of Δω² [rad²/s²]
+    frictions: list        # guide friction loss per cycle [J]
+    omegas: list           # crank speed on the grid [rad/s]
+    torques: list          # (mechanism, its conservative part, engine) torque on the grid [N m]
+
+
+def _operating_points(ctx: _Context, scenarios, lift: LiftRows, geo: dict, state_kw: dict, plate_I,
+                      objective: str) -> _Operating:
+    """Step 5: each operating point's periodic dynamics and its contact and self-locking rows."""
+    B, env, N, h, g = ctx.B, ctx.env, ctx.N, ctx.h, ctx.gear_ratio
+    hw, active = env.hardware, cons.enabled(ctx.lim)
+    ops = _Operating([], [], [], [])
+    dw_init = ctx.init.get("omega_dev_rad_s")
+    for j, sc in enumerate(scenarios):
+        eng = sc.engine
+        tag = "" if j == 0 else f"_{j}"
+        wbar = eng.omega_mean_rad_s
+        I = eng.inertia_kg_m2 + env.added_inertia_kg_m2 + plate_I / (g * g)
+        sj, sj1, sj2 = lift.shifted(sc.phase_offset_rad, ctx.cam_step)
+        dw0 = (dw_init[j] if isinstance(dw_init, (list, tuple)) else dw_init) if dw_init is not None else None
+        dw0 = np.zeros(N) if dw0 is None or len(dw0) != N else np.asarray(dw0, dtype=float)
+        dw = B.var(f"omega_dev_rad_s{tag}", N, -0.5 * wbar, 0.5 * wbar, dw0, REF["omega_dev_rad_s"])
+        TL = B.var(f"load_torque_Nm{tag}", 1, -1e3, 1e3, float(np.mean(eng.torque(wbar))), REF["dynamics_N_m"])
+        omega = wbar + dw
+        geo_j = geo if sj is lift.s else cons.geometry_quantities(
+            sj, sj1, sj2, base_radius_m=state_kw["base_radius_m"], roller_radius_m=env.roller_radius_m,
+            offset_m=env.offset_m)
+        qj = cons.state_quantities(geo_j, omega, **state_kw)
+        Tm, Tc = qj["torque_Nm"], qj["conservative_torque_Nm"]
+        Te = eng.torque(omega)
+        net = Te - Tm
+        # periodic dynamics, trapezoidal (as dynamics.periodic_speed); rows in N m
+        nxt = ca.vertcat(omega[1:], omega[0])
+        net_nxt = ca.vertcat(net[1:], net[0])
+        B.con(f"dynamics{tag}", (0.5 * I * (nxt * nxt - omega * omega) / h - 0.5 * (net + net_nxt) + TL)
+              / REF["dynamics_N_m"], 0.0, 0.0)
+        # mean speed = nominal, written as a running sum (a dense row would spoil the
+        # Jacobian colouring and slow the derivative generation tenfold)
+        csum = B.var(f"omega_dev_cumsum{tag}", N, -np.inf, np.inf, np.cumsum(dw0), REF["omega_dev_cumsum"])
+        B.con(f"mean_speed{tag}", ca.vertcat(csum[0] - dw[0], csum[1:] - csum[:-1] - dw[1:], csum[-1]), 0.0, 0.0)
+        # contact and self-locking at this operating point's own speed over the cycle
+        for cst in active:
+            if cst.where == "operating":
+                ctx.impose(cst, {**qj, "hw": hw}, tag)
+        in_constraints = objective == "worst-case" and len(scenarios) > 1
+        ops.variances.append(B.running_sum(f"variance_sum{tag}", dw * dw, REF["variance_sum"]) / N
+                             if in_constraints else ca.sum1(dw * dw) / N)
+        ops.frictions.append(B.running_sum(f"friction_sum{tag}", (Tm - Tc) * h, REF["friction_sum_J"])
+                             if cons.is_limited(ctx.lim.max_friction_loss_J) else h * ca.sum1(Tm - Tc))
+        ops.omegas.append(omega)
+        ops.torques.append((Tm, Tc, Te))
+    return ops
+
+
+def _speed_range_loads(ctx: _Context, geo: dict, state_kw: dict) -> None:
+    """Step 6: every machine element's load at both ends of the speed range, at constant speed.
+
+    The cycle integrals (ISO 281 roller life, the bushes' mean p·v) are running sums.
+    """
+    B, env, N, h, g = ctx.B, ctx.env, ctx.N, ctx.h, ctx.gear_ratio
+    hw, active = env.hardware, cons.enabled(ctx.lim)
+    for i, w in enumerate(env.range_omega_rad_s):
+        tag = f"@{w * 30 / math.pi:.0f}rpm"
+        q = cons.state_quantities(geo, float(w), **state_kw)
+        q["hw"] = hw
+        if any(cst.where == "cycle" for cst in active):
+            C = hw.roller.dynamic_rating_N
+            life_sum = B.running_sum(f"roller_life_sum{i}", (q["normal_N"] / C) ** 3 * q["roller_speed_rad_s"],
+                                     REF["roller_life_sum"])
+            # L10h = 4π² g 10⁶ C³ / (3600 h Σ N³ n): ISO 281 with the load and spin over one cycle
+            q["roller_life_inverse_1_per_h"] = 3600.0 * h * life_sum / (4.0 * math.pi**2 * g * 1e6)
+            v = q["sliding_speed_m_s"]
+            for side, length in (("a", hw.support_a_length_m), ("b", hw.support_b_length_m)):
+                R = q[f"support_{side}_N"]
+                total = B.running_sum(f"pv_{side}_sum{i}", ca.sqrt(R * R * v * v + 1e-6), REF["pv_sum_N_m_s"])
+                q[f"pv_{side}_Pa_m_s"] = total / N / (hw.rod_diameter_m * length)
+        for cst in active:
+            if cst.where in ("state", "operating", "cycle"):
+                L = cst.limit(q, ctx.lim)
+                if not isinstance(L, ca.SX) and math.isinf(float(L)):
+                    continue  # reported by the check, not limited
+                ctx.impose(cst, q, tag)
+
+
+def _design_rows(ctx: _Context, x: dict, lift: LiftRows, spring: dict, s_lo, s_hi, geo: dict, friction_loss):
+    """Step 7: the design's scalars: the spring (with its surge bound), the cam's sizes, the budgets.
+
+    Returns the surge force bound [N] the spring's force range is widened by.
+    """
+    env, lim, hw, g = ctx.env, ctx.lim, ctx.env.hardware, ctx.gear_ratio
+    k, P = spring["rate"], x["preload_N"]
+    mat = spring["material"]
+    f1 = sp.surge_frequency(x["wire_diameter_m"], x["mean_diameter_m"], x["active_coils"], mat.shear_modulus_Pa,
+                            mat.density_kg_m3)
+    f_cam_top = max(env.range_omega_rad_s) / (2 * math.pi) / g
+    extra = cons.surge_excess(lift.amplitudes, k, f_cam_top, f1, math.pi / max(lim.min_surge_ratio, 1.05))
+    R0 = x["base_radius_m"]
+    qd = cons.design_quantities(
+        d=x["wire_diameter_m"], D=x["mean_diameter_m"], Na=x["active_coils"], L0=x["free_length_m"], preload_N=P,
+        rate_N_per_m=k, lift_min_m=s_lo, lift_max_m=s_hi, force_min_N=P + k * s_lo - extra,
+        force_max_N=P + k * s_hi + extra, material=env.material, ends=env.ends, end_condition=env.end_support,
+        peened=env.peened, lim=lim, nominal_wire_m=ctx.variables["wire_diameter_m"].value,
+        top_harmonic_Hz=lift.top_harmonic * f_cam_top, hw=hw, outer_radius_m=R0 + s_hi - env.roller_radius_m,
+        base_circle_radius_m=R0 + s_lo - env.roller_radius_m,
+        hub_radius_m=0.5 * hw.bore_diameter_m + hw.keyway_depth_m, guide_overhang_m=env.guide_overhang_m,
+        friction_loss_J=friction_loss, lift_at_crank_zero_m=lift.lift_zero, spring_mass_kg=spring["spring_mass"])
+    for cst in cons.enabled(lim):
+        if cst.where == "geometry":
+            ctx.impose(cst, {**qd, **geo})
+        elif cst.where == "design":
+            ctx.impose(cst, qd)
+    return extra
+
+
+def _objective(ctx: _Context, ops: _Operating, weights: np.ndarray, friction_loss, objective: str, n_scenarios: int):
+    """Step 8: the objective and the speed variance it is made of [rad²/s²]."""
+    if objective == "worst-case" and n_scenarios > 1:
+        tv = ctx.B.var("worst_variance", 1, 0.0, np.inf, 1.0, 1.0)
+        ctx.B.con("epigraph", ca.vertcat(*[tv - v for v in ops.variances]))
+        var = tv
+    else:
+        var = sum(float(wj) * vj for wj, vj in zip(weights, ops.variances))
+    if ctx.slack:
+        obj = sum(sl for _, sl in ctx.slacks)
+    elif ctx.settings.friction_weight_rad_s_per_J > 0:
+        obj = ca.sqrt(var + 1e-12) + ctx.settings.friction_weight_rad_s_per_J * friction_loss
+    else:
+        obj = var
+    return obj, var
 
 
 def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
           init: dict | None = None, slack: bool = False, objective: str = "weighted",
-          parameters: tuple = ()):
-    """Build the NLP. Returns the builder, objective and helper functions.
+          parameters: tuple = ()) -> "BuiltNLP":
+    """Build the NLP in its named steps; returns the :class:`BuiltNLP`.
 
     Parameters
     ----------
     scenarios : EngineTorque or list of Scenario
         One engine (single operating point) or several operating points and
         phase errors sharing one cam and spring. All use the same crank grid.
-    objective : {"weighted", "worst-case"}
-        Weighted mean of the scenarios' speed variances, or their maximum
-        (epigraph form).
+    env : Envelope
+        The mechanism's fixed parameters, hardware and limits.
+    variables : dict of Variable
+        The design variables' bounds, starts and scale references.
+    settings : NLPSettings
+    init : dict, optional
+        Named start values (``lift_nodes``, scalar variables, ``omega_dev_rad_s``).
     slack : bool
         ``True`` builds the feasibility version: every inequality group gets
         a non-negative slack (one per group, in the group's dimensionless row
         units) and the objective is the sum of slacks, so its solution says
         which groups conflict and by how much.
+    objective : {"weighted", "worst-case"}
+        Weighted mean of the scenarios' speed variances, or their maximum
+        (epigraph form).
     parameters : tuple of str
         Limit keys of ``env.limits`` (a budget such as ``max_friction_loss_J``)
         made NLP parameters instead of numbers: the built solver then serves
@@ -429,250 +771,76 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
 
     Notes
     -----
-    The steps, in order: variables and the lift (band-limited Fourier
-    coefficients tied to the lift on the grid by linear rows); the periodic
-    dynamics of each operating point, with the cam plate's inertia from the
-    lift; the constraint rows of :data:`balancecam.constraints.REGISTRY` —
-    geometry on the grid, contact and self-locking at each operating point,
-    every load at both ends of the speed range (constant speed), the cycle
-    integrals there (bearing life, bush p·v) as running sums, and the design's
-    scalars (spring with its surge bound, sizes); the objective.
+    The steps, in order (each a function of this module):
+
+    1. variables: the lift's coefficients (:func:`_lift_coefficients`) and
+       the scalars (:data:`SCALAR_VARIABLES`), each with its scale reference;
+    2. lift: the family's lift on the grid, tied by linear rows
+       (:func:`_nodes_lift`, :func:`_construction_lift`);
+    3. its range (:func:`_lift_range`); 4. the cam plate's inertia and
+       unbalance from the lift (:func:`_plate`);
+    5. dynamics: each operating point's periodic speed (direct
+       transcription, trapezoidal) with its contact and self-locking rows
+       (:func:`_operating_points`);
+    6. machine elements: every load at both ends of the speed range
+       (:func:`_speed_range_loads`);
+    7. spring and sizes: the design's scalar rows with the surge bound
+       (:func:`_design_rows`);
+    8. the objective (:func:`_objective`).
+
+    Every constraint row is a row of :data:`balancecam.constraints.REGISTRY`;
+    variable and equation scales are :data:`REF`.
     """
     if isinstance(scenarios, EngineTorque):
         scenarios = [Scenario(scenarios)]
-    B = _Builder()
     ref = scenarios[0].engine
-    th = ref.theta_rad
-    N = th.size
-    h = th[1] - th[0]
-    g = ref.gear_ratio
-    init = init or {}
-    lim, hw = env.limits, env.hardware
     psyms = {name: ca.SX.sym(name) for name in parameters}
     for name in psyms:
-        if not hasattr(lim, name):
+        if not hasattr(env.limits, name):
             raise ValueError(f"NLP parameter {name!r} is not a key of design.constraints")
-    lim = dataclasses.replace(lim, **psyms) if psyms else lim
-    fraction = lim.limit_margin + env.backoff
+    lim = dataclasses.replace(env.limits, **psyms) if psyms else env.limits
+    ctx = _Context(_Builder(), env, variables, settings, init or {}, lim, psyms,
+                   lim.limit_margin + env.backoff, slack, ref.theta_rad, ref.gear_ratio)
 
-    def scalar(name):
-        v = variables[name]
-        x0 = init.get(name, v.value)
-        if v.fixed:
-            return B.var(name, 1, v.value, v.value, v.value, v.ref)
-        return B.var(name, 1, v.lower, v.upper, min(max(x0, v.lower), v.upper), v.ref)
-
+    # 1–2. variables and the lift
     if settings.family == "construction":
-        x = {name: scalar(name) for name in SCALAR_VARIABLES}
-        lift_part = _construction_lift(B, ref, env, variables, settings, x, init)
-        hc, amps_lift, H, lift_zero = lift_part["knot_coefficients"], lift_part["amplitudes"], lift_part["H"], \
-            lift_part["lift_zero"]
-        band = np.zeros(0, dtype=int)
-        s, s_phi, s_phi2, s_num = lift_part["s"], lift_part["s_phi"], lift_part["s_phi2"], lift_part["s_init"]
+        x = {name: ctx.scalar(name) for name in SCALAR_VARIABLES}
+        lift = _construction_lift(ctx, ref, x)
     else:
-        # --- lift: band-limited Fourier coefficients of the node interpolant (reported
-        # as ``lift_nodes``), smoothed by the box kernel; the lift and its derivatives
-        # on the grid are variables of their own tied by linear-in-coefficients rows
-        # (cheap derivatives, sparse Hessian).
-        band = _band(settings.nodes, env.max_harmonic)
-        K = settings.nodes // 2
-        H = K if env.max_harmonic <= 0 else min(env.max_harmonic, K)
-        nodes0 = np.asarray(init.get("lift_nodes", np.zeros(settings.nodes)), dtype=float)
-        F = LiftBasis(settings.nodes, th).analysis
-        c0 = (F @ nodes0)[band]
-        c = B.var("lift_coefficients", band.size, -np.inf, np.inf, c0, 1e-3)
-        x = {name: scalar(name) for name in SCALAR_VARIABLES}
-        w_cam = x["smoothing_window_deg"] * (math.pi / 180.0) / g
-        w0 = math.radians(init.get("smoothing_window_deg", variables["smoothing_window_deg"].value)) / g
-        basis = LiftBasis(settings.nodes, th / g + env.phase_rad)
-        kernel = basis.kernel(w_cam)
-        hc = kernel[band.tolist()] * c
-        s_init = basis.evaluate(np.linalg.solve(F, full_coefficients(c0, settings.nodes, env.max_harmonic)), w0)
-        s = B.var("lift_m", N, -np.inf, np.inf, s_init[0], 1e-3)
-        s_phi = B.var("lift_slope_m_per_rad", N, -np.inf, np.inf, s_init[1], 1e-2)
-        s_phi2 = B.var("lift_curvature_m_per_rad2", N, -np.inf, np.inf, s_init[2], 1e-1)
-        E = [ca.DM(basis.synthesis(k)[:, band]) for k in range(3)]
-        B.con("lift_map", ca.vertcat((s - ca.mtimes(E[0], hc)) * 1e3, (s_phi - ca.mtimes(E[1], hc)) * 1e2,
-                                     (s_phi2 - ca.mtimes(E[2], hc)) * 1e1), 0.0, 0.0)
-        s_num = s_init[0]
-    cam_step = h / g
-
-    def lift_on_grid(phase_offset):
-        """Lift at the grid's cam angles shifted by ``phase_offset`` (a multiple of the cam grid step)."""
-        m = int(round(phase_offset / cam_step))
-        if abs(m * cam_step - phase_offset) > 1e-9:
-            raise ValueError(f"phase error {math.degrees(phase_offset):g}° is not a multiple of the NLP's cam "
-                             f"grid step {math.degrees(cam_step):g}°")
-        if m == 0:
-            return s, s_phi, s_phi2
-        idx = ((np.arange(N) + m) % N).tolist()
-        return s[idx], s_phi[idx], s_phi2[idx]
-
-    s_lo = B.var("lift_min_m", 1, settings.lift_lower_m, settings.lift_upper_m, min(s_num.min(), 0.0), 1e-3)
-    s_hi = B.var("lift_max_m", 1, settings.lift_lower_m, settings.lift_upper_m, max(s_num.max(), 0.0), 1e-3)
-    B.con("lift_range", ca.vertcat(s - s_lo, s_hi - s) * 1e3)
-
-    sq = spring_quantities(x, env, nominal_d=variables["wire_diameter_m"].value)
-    k, P, R0, t_plate = sq["rate"], x["preload_N"], x["base_radius_m"], x["plate_thickness_m"]
-
-    # --- the cam plate's mass properties from the lift (polar outline r = R0 + s − R_r,
-    # balancecam.elements.plate.polar_curve_properties) as running sums
-    rho_t = hw.cam_material.density_kg_m3 * t_plate
-    r_out = R0 + s - env.roller_radius_m
-    dphi = cam_step
-    plate_I = rho_t * 0.25 * dphi * B.running_sum("plate_r4_sum", r_out ** 4, 1e-3)
-    plate_I = plate_I - 0.5 * rho_t * math.pi * (0.5 * hw.bore_diameter_m) ** 4
-    unbalance = 0.0
-    if cons.is_limited(lim.max_shaking_force_N):
-        mx = rho_t / 3.0 * dphi * B.running_sum("plate_r3cos_sum", r_out ** 3 * np.cos(th / g + env.phase_rad), 1e-4)
-        my = rho_t / 3.0 * dphi * B.running_sum("plate_r3sin_sum", r_out ** 3 * np.sin(th / g + env.phase_rad), 1e-4)
-        unbalance = ca.sqrt(mx * mx + my * my + 1e-12)
-
-    slacks = []
-
-    def ineq(name, expr):
-        expr = ca.vec(ca.vertcat(expr))
-        if slack:
-            sl = B.var(f"slack_{name}", 1, 0.0, np.inf, 0.0, 1.0)
-            slacks.append((name, sl))
-            expr = expr + sl
-        B.con(name, expr)
-
-    def impose(cst, q, tag=""):
-        # a parameter arrives tightened (PreparedNLP.solve: the numeric rule, as for a number)
-        L = cons.limit_of(cst, q, lim, 0.0 if _limit_field(cst) in psyms else fraction)
-        rows = cst.margin_rows(q, L)
-        if cst.equality:
-            B.con(cst.name + tag, rows, 0.0, 0.0)
-        else:
-            ineq(cst.name + tag, rows)
-
-    geo = cons.geometry_quantities(s, s_phi, s_phi2, base_radius_m=R0, roller_radius_m=env.roller_radius_m,
-                                   offset_m=env.offset_m)
-    state_kw = dict(params=env, hw=hw, rate_N_per_m=k, preload_N=P, mass_kg=sq["mass"], base_radius_m=R0,
-                    spring_mass_kg=sq["spring_mass"], plate_thickness_m=t_plate, unbalance_kg_m=unbalance)
-    active = cons.enabled(lim)
-
-    # --- dynamics of each operating point (the cam and spring are shared)
-    variances, frictions, omegas, torques = [], [], [], []
-    dw_init = init.get("omega_dev_rad_s")
-    for j, sc in enumerate(scenarios):
-        eng = sc.engine
-        tag = "" if j == 0 else f"_{j}"
-        wbar = eng.omega_mean_rad_s
-        I = eng.inertia_kg_m2 + env.added_inertia_kg_m2 + plate_I / (g * g)
-        sj, sj1, sj2 = lift_on_grid(sc.phase_offset_rad)
-        dw0 = (dw_init[j] if isinstance(dw_init, (list, tuple)) else dw_init) if dw_init is not None else None
-        dw0 = np.zeros(N) if dw0 is None or len(dw0) != N else np.asarray(dw0, dtype=float)
-        dw = B.var(f"omega_dev_rad_s{tag}", N, -0.5 * wbar, 0.5 * wbar, dw0, 1.0)
-        TL = B.var(f"load_torque_Nm{tag}", 1, -1e3, 1e3, float(np.mean(eng.torque(wbar))), 1.0)
-        omega = wbar + dw
-        geo_j = geo if sj is s else cons.geometry_quantities(sj, sj1, sj2, base_radius_m=R0,
-                                                             roller_radius_m=env.roller_radius_m, offset_m=env.offset_m)
-        qj = cons.state_quantities(geo_j, omega, **state_kw)
-        Tm, Tc = qj["torque_Nm"], qj["conservative_torque_Nm"]
-        net = eng.T0 + eng.T1 * omega + eng.T2 * omega * omega - Tm
-        # periodic dynamics, trapezoidal (as dynamics.periodic_speed); rows in N m
-        nxt = ca.vertcat(omega[1:], omega[0])
-        net_nxt = ca.vertcat(net[1:], net[0])
-        B.con(f"dynamics{tag}", 0.5 * I * (nxt * nxt - omega * omega) / h - 0.5 * (net + net_nxt) + TL, 0.0, 0.0)
-        # mean speed = nominal, written as a running sum (a dense row would spoil the
-        # Jacobian colouring and slow the derivative generation tenfold)
-        csum = B.var(f"omega_dev_cumsum{tag}", N, -np.inf, np.inf, np.cumsum(dw0), 10.0)
-        B.con(f"mean_speed{tag}", ca.vertcat(csum[0] - dw[0], csum[1:] - csum[:-1] - dw[1:], csum[-1]), 0.0, 0.0)
-        # contact and self-locking at this operating point's own speed over the cycle
-        for cst in active:
-            if cst.where == "operating":
-                impose(cst, {**qj, "hw": hw}, tag)
-        in_constraints = objective == "worst-case" and len(scenarios) > 1
-        variances.append(B.running_sum(f"variance_sum{tag}", dw * dw, 10.0) / N if in_constraints
-                         else ca.sum1(dw * dw) / N)
-        frictions.append(B.running_sum(f"friction_sum{tag}", (Tm - Tc) * h, 0.01)
-                         if cons.is_limited(lim.max_friction_loss_J) else h * ca.sum1(Tm - Tc))
-        omegas.append(omega)
-        torques.append((Tm, Tc, eng.T0 + eng.T1 * omega + eng.T2 * omega * omega))
-
-    # --- every load at both ends of the speed range, at constant speed
-    for i, w in enumerate(env.range_omega_rad_s):
-        tag = f"@{w * 30 / math.pi:.0f}rpm"
-        q = cons.state_quantities(geo, float(w), **state_kw)
-        q["hw"] = hw
-        cyc = [cst for cst in active if cst.where == "cycle"]
-        if cyc:
-            C = hw.roller.dynamic_rating_N
-            life_sum = B.running_sum(f"roller_life_sum{i}", (q["normal_N"] / C) ** 3 * q["roller_speed_rad_s"], 1e2)
-            # L10h = 4π² g 10⁶ C³ / (3600 h Σ N³ n): ISO 281 with the load and spin over one cycle
-            q["roller_life_inverse_1_per_h"] = 3600.0 * h * life_sum / (4.0 * math.pi**2 * g * 1e6)
-            v = q["sliding_speed_m_s"]
-            for side, length in (("a", hw.support_a_length_m), ("b", hw.support_b_length_m)):
-                R = q[f"support_{side}_N"]
-                total = B.running_sum(f"pv_{side}_sum{i}", ca.sqrt(R * R * v * v + 1e-6), 1e4)
-                q[f"pv_{side}_Pa_m_s"] = total / N / (hw.rod_diameter_m * length)
-        for cst in active:
-            if cst.where in ("state", "operating", "cycle"):
-                L = cst.limit(q, lim)
-                if not isinstance(L, ca.SX) and math.isinf(float(L)):
-                    continue  # reported by the check, not limited
-                impose(cst, q, tag)
-
-    # --- the design's scalars: spring with its surge bound, sizes, budgets
-    amps = amps_lift if settings.family == "construction" else []
-    for n in range(1, H + 1) if settings.family != "construction" else ():
-        ia = int(np.nonzero(band == n)[0][0])
-        ib = np.nonzero(band == K + n)[0]
-        bn = hc[int(ib[0])] if ib.size else 0.0
-        amps.append(ca.sqrt(hc[ia] * hc[ia] + bn * bn + 1e-12))
-    mat = sq["material"]
-    f1 = sp.surge_frequency(x["wire_diameter_m"], x["mean_diameter_m"], x["active_coils"], mat.shear_modulus_Pa,
-                            mat.density_kg_m3)
-    f_top = max(env.range_omega_rad_s) / (2 * math.pi) / g
-    extra = cons.surge_excess(amps, k, f_top, f1, math.pi / max(lim.min_surge_ratio, 1.05))
+        c, c0, band = _lift_coefficients(ctx)
+        x = {name: ctx.scalar(name) for name in SCALAR_VARIABLES}
+        lift = _nodes_lift(ctx, x, c, c0, band)
+    # 3–4. its range and the plate
+    s_lo, s_hi = _lift_range(ctx, lift)
+    spring = spring_quantities(x, env, nominal_d=variables["wire_diameter_m"].value)
+    plate_I, unbalance = _plate(ctx, x, lift)
+    geo = cons.geometry_quantities(lift.s, lift.s_phi, lift.s_phi2, base_radius_m=x["base_radius_m"],
+                                   roller_radius_m=env.roller_radius_m, offset_m=env.offset_m)
+    state_kw = dict(params=env, hw=env.hardware, rate_N_per_m=spring["rate"], preload_N=x["preload_N"],
+                    mass_kg=spring["mass"], base_radius_m=x["base_radius_m"], spring_mass_kg=spring["spring_mass"],
+                    plate_thickness_m=x["plate_thickness_m"], unbalance_kg_m=unbalance)
+    # 5–6. dynamics at each operating point; every element's load over the speed range
+    ops = _operating_points(ctx, scenarios, lift, geo, state_kw, plate_I, objective)
+    _speed_range_loads(ctx, geo, state_kw)
+    # 7. spring and sizes
     weights = np.array([sc.weight for sc in scenarios], dtype=float)
     weights = weights / weights.sum()
-    friction_loss = sum(float(wj) * fj for wj, fj in zip(weights, frictions))
-    f_cam_top = max(env.range_omega_rad_s) / (2 * math.pi) / g
-    if settings.family != "construction":
-        lift_zero = ca.mtimes(ca.DM(LiftBasis(settings.nodes, np.array([env.phase_rad])).synthesis(0)[:, band]), hc)
-    qd = cons.design_quantities(
-        d=x["wire_diameter_m"], D=x["mean_diameter_m"], Na=x["active_coils"], L0=x["free_length_m"], preload_N=P,
-        rate_N_per_m=k, lift_min_m=s_lo, lift_max_m=s_hi, force_min_N=P + k * s_lo - extra,
-        force_max_N=P + k * s_hi + extra, material=env.material, ends=env.ends, end_condition=env.end_support,
-        peened=env.peened, lim=lim, nominal_wire_m=variables["wire_diameter_m"].value, top_harmonic_Hz=H * f_cam_top,
-        hw=hw, outer_radius_m=R0 + s_hi - env.roller_radius_m, base_circle_radius_m=R0 + s_lo - env.roller_radius_m,
-        hub_radius_m=0.5 * hw.bore_diameter_m + hw.keyway_depth_m, guide_overhang_m=env.guide_overhang_m,
-        friction_loss_J=friction_loss, lift_at_crank_zero_m=lift_zero, spring_mass_kg=sq["spring_mass"])
-    for cst in active:
-        if cst.where == "geometry":
-            impose(cst, {**qd, **geo})
-        elif cst.where == "design":
-            impose(cst, qd)
+    friction_loss = sum(float(wj) * fj for wj, fj in zip(weights, ops.frictions))
+    extra = _design_rows(ctx, x, lift, spring, s_lo, s_hi, geo, friction_loss)
+    # 8. objective
+    obj, var = _objective(ctx, ops, weights, friction_loss, objective, len(scenarios))
 
-    if objective == "worst-case" and len(scenarios) > 1:
-        tv = B.var("worst_variance", 1, 0.0, np.inf, 1.0, 1.0)
-        B.con("epigraph", ca.vertcat(*[tv - v for v in variances]))
-        var = tv
-    else:
-        var = sum(float(wj) * vj for wj, vj in zip(weights, variances))
-    if slack:
-        obj = sum(sl for _, sl in slacks)
-    elif settings.friction_weight_rad_s_per_J > 0:
-        obj = ca.sqrt(var + 1e-12) + settings.friction_weight_rad_s_per_J * friction_loss
-    else:
-        obj = var
-    Tm0, Tc0, Te0 = torques[0]
-    out = {"lift_m": s, "lift_slope_m_per_rad": s_phi, "lift_curvature_m_per_rad2": s_phi2,
-           "omega_rad_s": omegas[0], "mechanism_torque_Nm": Tm0, "conservative_torque_Nm": Tc0,
-           "engine_torque_Nm": Te0, "rate_N_per_m": k, "spring_mass_kg": sq["spring_mass"],
+    Tm0, Tc0, Te0 = ops.torques[0]
+    out = {"lift_m": lift.s, "lift_slope_m_per_rad": lift.s_phi, "lift_curvature_m_per_rad2": lift.s_phi2,
+           "omega_rad_s": ops.omegas[0], "mechanism_torque_Nm": Tm0, "conservative_torque_Nm": Tc0,
+           "engine_torque_Nm": Te0, "rate_N_per_m": spring["rate"], "spring_mass_kg": spring["spring_mass"],
            "friction_loss_J_per_cycle": friction_loss, "variance_rad2_s2": var, "plate_inertia_kg_m2": plate_I,
-           "surge_force_bound_N": extra + 0.0 * k}
-    if settings.family == "construction":
-        out.update({f"construction_{key}": lift_part[key] for key in ("knots_m", "closure_error_m", "torque_Nm")})
-        out["construction_harmonics_m"] = lift_part["knot_coefficients"]
-    out.update({f"variance_{j}": v for j, v in enumerate(variances)})
-    out.update({f"friction_loss_{j}": f for j, f in enumerate(frictions)})
+           "surge_force_bound_N": extra + 0.0 * spring["rate"], **lift.outputs}
+    out.update({f"variance_{j}": v for j, v in enumerate(ops.variances)})
+    out.update({f"friction_loss_{j}": f for j, f in enumerate(ops.frictions)})
     pvec = ca.vertcat(*psyms.values()) if psyms else ca.SX(0, 1)
-    outputs = ca.Function("outputs", [B.vectors()[0], pvec], list(out.values()), ["x", "p"], list(out))
-    return BuiltNLP(B, obj, outputs, [n for n, _ in slacks], band, tuple(psyms), pvec)
+    outputs = ca.Function("outputs", [ctx.B.vectors()[0], pvec], list(out.values()), ["x", "p"], list(out))
+    return BuiltNLP(ctx.B, obj, outputs, [n for n, _ in ctx.slacks], lift.band, tuple(psyms), pvec)
 
 
 @dataclasses.dataclass
