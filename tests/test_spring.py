@@ -236,6 +236,17 @@ def test_buckling_margin_agrees_with_critical_deflection():
     assert g_stable > 0
 
 
+def test_fatigue_line_passes_through_the_stress_point_at_its_safety_factor():
+    # Second method: fatigue_safety_factor solves each criterion's load-line equation in
+    # closed form (Shigley sec. 10-9); the fatigue line at that factor, evaluated at the
+    # mean stress, must give back the alternating stress (to rounding).
+    _, s_su, tau_a, tau_m = _ex4_stresses()
+    for c in s.FATIGUE_CRITERIA:
+        n = s.fatigue_safety_factor(tau_a, tau_m, s_su, c)
+        np.testing.assert_allclose(s.fatigue_amplitude_limit(tau_m, s_su, safety=n, criterion=c), tau_a,
+                                   rtol=1e-12)
+
+
 def test_fatigue_margin_zero_at_required_safety():
     _, s_su, tau_a, tau_m = _ex4_stresses()
     for c in s.FATIGUE_CRITERIA:

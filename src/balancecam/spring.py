@@ -973,6 +973,48 @@ def endurance_limit(shear_ultimate, criterion: str = "goodman", peened: bool = F
     return s_sa + 0.0 * shear_ultimate
 
 
+def fatigue_amplitude_limit(tau_m, shear_ultimate, safety=1.0, criterion: str = "goodman",
+                            peened: bool = False):
+    r"""The largest alternating stress at a mean stress for infinite life: the fatigue line (Shigley sec. 10-9).
+
+    Parameters
+    ----------
+    tau_m : mean shear stress [Pa]
+    shear_ultimate : S_su [Pa]
+    safety : float
+        Required fatigue safety factor n_f [-].
+    criterion : str
+        ``goodman`` (default), ``gerber`` or ``sines``.
+    peened : bool
+        Zimmerli data for shot-peened wire.
+
+    Returns
+    -------
+    tau_a_max : [Pa]
+
+    Notes
+    -----
+    With :math:`S_{se}` from :func:`endurance_limit`:
+
+    * Goodman, :math:`n\tau_a/S_{se} + n\tau_m/S_{su} = 1`:
+      :math:`\tau_{a,max} = S_{se}(1/n - \tau_m/S_{su})`;
+    * Gerber, :math:`n\tau_a/S_{se} + (n\tau_m/S_{su})^2 = 1`:
+      :math:`\tau_{a,max} = (S_{se}/n)(1 - (n\tau_m/S_{su})^2)`;
+    * Sines: :math:`\tau_{a,max} = S_{sa}/n` (mean stress has no effect).
+
+    :func:`fatigue_margin` (the NLP's row) and the convex bound's spring
+    energy capacity both read the line from here; :func:`fatigue_safety_factor`
+    is the safety factor at which a load line meets it.
+    """
+    s_se = endurance_limit(shear_ultimate, criterion, peened)
+    if criterion == "sines":
+        return s_se / safety + 0.0 * tau_m
+    b = tau_m / shear_ultimate
+    if criterion == "goodman":
+        return s_se * (1.0 / safety - b)
+    return (s_se / safety) * (1.0 - (safety * b) ** 2)
+
+
 def fatigue_safety_factor(tau_a, tau_m, shear_ultimate, criterion: str = "goodman",
                           peened: bool = False):
     r"""Fatigue safety factor along a proportional load line (Shigley sec. 10-9).
@@ -1119,11 +1161,12 @@ def fatigue_margin(min_force, max_force, wire_diameter, mean_diameter, shear_ult
 
     Notes
     -----
-    With :math:`a = \tau_a/S_{se}`, :math:`b = \tau_m/S_{su}` (see
-    :func:`fatigue_safety_factor`):
+    :math:`g = (\tau_{a,max}(\tau_m) - \tau_a)/S_{se}`, the room below the
+    fatigue line of :func:`fatigue_amplitude_limit` over the endurance
+    limit: with :math:`a = \tau_a/S_{se}`, :math:`b = \tau_m/S_{su}`,
 
     * Goodman: :math:`g = 1/n_f - (a + b)`
-    * Gerber: :math:`g = 1 - n_f a - (n_f b)^2`
+    * Gerber: :math:`g = (1 - n_f a - (n_f b)^2)/n_f`
     * Sines: :math:`g = 1/n_f - \tau_a/S_{sa}`
 
     Each is >= 0 exactly when the safety factor is at least :math:`n_f`,
@@ -1132,13 +1175,7 @@ def fatigue_margin(min_force, max_force, wire_diameter, mean_diameter, shear_ult
     tau_a, tau_m = stress_amplitude_mean(min_force, max_force, wire_diameter, mean_diameter,
                                          factor)
     s_se = endurance_limit(shear_ultimate, criterion, peened)
-    a = tau_a / s_se
-    if criterion == "sines":
-        return 1.0 / safety - a
-    b = tau_m / shear_ultimate
-    if criterion == "goodman":
-        return 1.0 / safety - (a + b)
-    return 1.0 - safety * a - (safety * b) ** 2
+    return (fatigue_amplitude_limit(tau_m, shear_ultimate, safety, criterion, peened) - tau_a) / s_se
 
 
 def clash_margin(max_deflection, wire_diameter, active_coils, free_length,

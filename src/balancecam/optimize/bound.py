@@ -81,16 +81,10 @@ def spring_energy_capacity(material, d_bounds, D_bounds, Na_max, index_max, stat
         K = float(sp.stress_correction_factor(C, stress_factor))
         st = sp.material_strengths(d, mat)
         S_su, S_sy = st["shear_ultimate_Pa"], st["torsional_yield_Pa"]
-        S_se = float(sp.endurance_limit(S_su, criterion, peened))
         tau_max_static = S_sy / static_safety
-        # scan the mean stress; amplitude from the fatigue criterion and the static limit
+        # scan the mean stress; amplitude from the fatigue line and the static limit
         tm = np.linspace(0.0, tau_max_static, 400)
-        if criterion == "goodman":
-            ta = S_se * (1.0 / fatigue_safety - tm / S_su)
-        elif criterion == "gerber":
-            ta = (S_se / fatigue_safety) * (1.0 - (fatigue_safety * tm / S_su) ** 2)
-        else:  # sines
-            ta = np.full_like(tm, S_se / fatigue_safety)
+        ta = sp.fatigue_amplitude_limit(tm, S_su, fatigue_safety, criterion, peened)
         ta = np.clip(np.minimum(ta, tau_max_static - tm), 0.0, None)
         ta = np.minimum(ta, tm)  # F_min ≥ 0: the amplitude cannot exceed the mean
         V = math.pi**2 * d * d * D * Na_max / 4.0
