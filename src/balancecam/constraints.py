@@ -56,7 +56,7 @@ from .elements.bearings import Roller
 from .elements.contact import CamMaterial
 from .elements.gears import GearMaterial
 from .elements.guides import BushingMaterial
-from .mechanism import follower_forces
+from .mechanism import mechanism_torque
 
 # Rolling-bearing steel of the roller's outer ring (100Cr6): SKF General Catalogue
 # 10000 EN (2018), "Materials for rolling bearings": E = 208 GPa, ν = 0.3.
@@ -244,15 +244,13 @@ def state_quantities(geo: dict, omega, *, params, hw: Hardware, rate_N_per_m, pr
     s, s_phi, s_phi2 = geo["s"], geo["s_phi"], geo["s_phi2"]
     s_t, s_tt = s_phi / g, s_phi2 / (g * g)
     mu_a, mu_b = (params.mu_bushing, params.mu_guide) if friction else (0.0, 0.0)
-    f = follower_forces(s, s_t, s_tt, omega, rate_N_per_m=rate_N_per_m, preload_N=preload_N, mass_kg=mass_kg,
-                        base_radius_m=base_radius_m, gear_ratio=g, offset_m=params.offset_m,
-                        guide_spacing_m=params.guide_spacing_m, guide_overhang_m=params.guide_overhang_m,
-                        mu_bushing=mu_a, mu_guide=mu_b)
+    torque, f = mechanism_torque(s, s_t, s_tt, omega, rate_N_per_m=rate_N_per_m, preload_N=preload_N,
+                                 mass_kg=mass_kg, base_radius_m=base_radius_m, gear_ratio=g, offset_m=params.offset_m,
+                                 guide_spacing_m=params.guide_spacing_m, guide_overhang_m=params.guide_overhang_m,
+                                 mu_bushing=mu_a, mu_guide=mu_b)
     q = dict(geo)
-    q.update(f)
-    torque = f["axial_N"] * s_t
+    q.update(f)   # the forces, conservative_torque_Nm and friction_torque_Nm
     q["torque_Nm"] = torque
-    q["conservative_torque_Nm"] = (f["spring_N"] + f["inertia_N"]) * s_t
     q["cam_torque_Nm"] = g * torque
     q["omega_rad_s"] = omega
     omega_cam = omega / g

@@ -23,7 +23,7 @@ from . import spring as sp
 from .constraints import Hardware, hardware_from_config
 from .dynamics import periodic_speed, speed_metrics, torque_metrics
 from .elements import bearings, plate as plate_el, surge
-from .mechanism import crank_derivatives, follower_effective_mass, follower_forces
+from .mechanism import crank_derivatives, follower_effective_mass, follower_forces, mechanism_torque
 
 LiftLaw = Callable[[np.ndarray], tuple]
 
@@ -100,24 +100,28 @@ class Mechanism:
         s, s1, s2 = (np.asarray(v, dtype=float) for v in self.lift(phi)[:3])
         return (s, *crank_derivatives(s1, s2, self.gear_ratio))
 
+    def _force_parameters(self, friction: bool) -> dict:
+        return dict(rate_N_per_m=self.rate_N_per_m, preload_N=self.preload_N, mass_kg=self.effective_mass_kg,
+                    base_radius_m=self.base_radius_m, gear_ratio=self.gear_ratio, offset_m=self.offset_m,
+                    guide_spacing_m=self.guide_spacing_m, guide_overhang_m=self.guide_overhang_m,
+                    mu_bushing=self.mu_bushing if friction else 0.0, mu_guide=self.mu_guide if friction else 0.0)
+
     def forces(self, theta_rad, omega, friction=True):
+        """Lift, its crank derivatives and :func:`~balancecam.mechanism.follower_forces` at the crank angles."""
         s, st, stt = self.lift_on_crank(theta_rad)
-        kw = dict(rate_N_per_m=self.rate_N_per_m, preload_N=self.preload_N, mass_kg=self.effective_mass_kg,
-                  base_radius_m=self.base_radius_m, gear_ratio=self.gear_ratio, offset_m=self.offset_m,
-                  guide_spacing_m=self.guide_spacing_m, guide_overhang_m=self.guide_overhang_m,
-                  mu_bushing=self.mu_bushing if friction else 0.0, mu_guide=self.mu_guide if friction else 0.0)
-        f = follower_forces(s, st, stt, omega, **kw)
-        return s, st, stt, f
+        return s, st, stt, follower_forces(s, st, stt, omega, **self._force_parameters(friction))
 
     def torque(self, theta_rad, omega, friction=True):
         """Mechanism torque on the crank [N m] (positive loads), contact loss included.
 
-        Where the cam would have to pull (axial force < 0) the follower leaves
-        the cam and transmits nothing; the landing impact is not modelled (such
-        a design already fails the contact-force constraint).
+        :func:`~balancecam.mechanism.mechanism_torque`, except where the cam
+        would have to pull (axial force < 0): there the follower leaves the
+        cam and transmits nothing; the landing impact is not modelled (such a
+        design already fails the contact-force constraint).
         """
-        s, st, stt, f = self.forces(theta_rad, omega, friction)
-        return np.maximum(f["axial_N"], 0.0) * st
+        s, st, stt = self.lift_on_crank(theta_rad)
+        torque, f = mechanism_torque(s, st, stt, omega, **self._force_parameters(friction))
+        return np.where(f["axial_N"] > 0.0, torque, 0.0)
 
 
 def gear_inertia(mech_cfg, gear_ratio: float) -> float:
