@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from ..dynamics import speed_metrics
 from ..errors import UserError
 
 
@@ -88,6 +89,12 @@ def run_profile(phi_deg, omega_rad_s, grid_deg, cycle_deg=720.0, label=""):
     return RunProfile(prof, full, cov)
 
 
+#: The keys of :func:`balancecam.dynamics.speed_metrics` and the names ``summary.json`` gives them.
+_SUMMARY_KEYS = {"omega_mean_rad_s": "mean_rad_s", "omega_std_rad_s": "std_rad_s",
+                 "omega_amplitude_rad_s": "amplitude_rad_s", "omega_min_rad_s": "min_rad_s",
+                 "omega_max_rad_s": "max_rad_s", "speed_fluctuation_coefficient": "cs"}
+
+
 def speed_statistics(omega_rad_s) -> dict:
     """Thesis-style speed figures over crank angle (§3.4.1, §4.5).
 
@@ -102,11 +109,14 @@ def speed_statistics(omega_rad_s) -> dict:
         ``mean_rad_s``, ``std_rad_s`` (population std over angle),
         ``amplitude_rad_s`` (max − min), ``min_rad_s``, ``max_rad_s``,
         ``cs`` (amplitude / mean, Eq. 26).
+
+    Notes
+    -----
+    The figures are those of the simulation, :func:`balancecam.dynamics.speed_metrics`,
+    under the shorter names of ``balancecam measure``'s ``summary.json``.
     """
-    w = np.asarray(omega_rad_s, float)
-    m = float(w.mean())
-    return {"mean_rad_s": m, "std_rad_s": float(w.std()), "amplitude_rad_s": float(np.ptp(w)),
-            "min_rad_s": float(w.min()), "max_rad_s": float(w.max()), "cs": float(np.ptp(w) / m)}
+    figures = speed_metrics(omega_rad_s)
+    return {short: figures[key] for key, short in _SUMMARY_KEYS.items()}
 
 
 def average_runs(profiles):
