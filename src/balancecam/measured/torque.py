@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..cam import moving_average_matrix
 from ..errors import UserError
 
 
@@ -31,26 +32,32 @@ def periodic_moving_average(x, points):
     -----
     Transfer function for cycle order k on an M-point grid: for odd ``points``
     = p, :math:`H_k = \\sin(\\pi k p/M) / (p\\sin(\\pi k/M))`; it preserves the
-    cycle mean and is applied through the FFT (exact circular convolution).
+    cycle mean and is applied as a circulant matrix (exact circular convolution).
+
+    An odd window is :func:`balancecam.cam.moving_average` with periodic ends
+    (its matrix, :func:`balancecam.cam.moving_average_matrix`). An even one
+    differs from it on purpose: the cam's is MATLAB's ``movmean``
+    (the thesis' construction), centred half a step early, which would shift the
+    torque by half a grid step; here the mean of that window and the next one
+    (p + 1 taps, half weights at the ends) puts it back on the sample.
     """
     x = np.asarray(x, dtype=float)
+    if int(points) <= 1:
+        return x.copy()
+    return _window_matrix(x.size, points) @ x
+
+
+def _window_matrix(n, points):
+    """Circulant matrix S of :func:`periodic_moving_average` on ``n`` samples (``y = S @ x``)."""
     p = int(points)
     if p <= 1:
-        return x.copy()
-    n = x.size
+        return np.eye(n)
     if p >= n:
         raise UserError(f"smoothing window {p} samples is not shorter than the cycle ({n} samples)")
-    kern = np.zeros(n)
-    half = p // 2
-    if p % 2:
-        idx = np.arange(-half, half + 1)
-        w = np.full(p, 1.0 / p)
-    else:
-        idx = np.arange(-half, half + 1)
-        w = np.full(p + 1, 1.0 / p)
-        w[0] = w[-1] = 0.5 / p
-    kern[np.mod(idx, n)] += w
-    return np.real(np.fft.ifft(np.fft.fft(x) * np.fft.fft(kern)))
+    s = moving_average_matrix(n, p, "periodic")
+    if p % 2 == 0:   # movmean's even window ends half a step early: average it with the next sample's
+        s = 0.5 * (s + np.roll(s, -1, axis=0))
+    return s
 
 
 def torque_from_speed(omega_rad_s, inertia_kg_m2, step_deg, smooth_points=1):
@@ -132,7 +139,7 @@ def torque_noise_std(omega_rad_s, sigma_omega_rad_s, inertia_kg_m2, step_deg, sm
     w = np.asarray(omega_rad_s, float)
     M = w.size
     eye = np.eye(M)
-    S = np.column_stack([periodic_moving_average(eye[:, j], smooth_points) for j in range(M)])
+    S = _window_matrix(M, smooth_points)
     h = np.radians(step_deg)
     D = (np.roll(eye, 1, axis=1) - np.roll(eye, -1, axis=1)) / (2 * h)   # (Dx)_i = (x_{i+1}-x_{i-1})/2h
     A = inertia_kg_m2 * w[:, None] * (D @ S)
