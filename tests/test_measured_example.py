@@ -2,7 +2,8 @@
 
 Ten VR records (Keysight CSV) generated from the GX120 engine model's crank
 speed at 1500 rpm (gx120_model_speed.csv, from `balancecam simulate
-problems/gx120_idle.toml`), with the noise of signals.EXAMPLE_SETTINGS.
+problems/gx120_idle.toml`), with the noise of EXAMPLE_SETTINGS in
+scripts/regenerate_measured_example.py.
 """
 
 import json
@@ -48,7 +49,7 @@ def test_outputs_and_columns(measured):
     np.testing.assert_allclose(torque["crank_angle_deg"], np.arange(0, 720, 5.0), rtol=0, atol=1e-12)
     for png in ("speed_runs.png", "speed_mean.png", "torque.png", "speed_torque.png"):
         assert (measured / png).stat().st_size > 10_000
-    # the shipped torque file is this command's output (regenerate.py)
+    # the shipped torque file is this command's output (scripts/regenerate_measured_example.py)
     shipped = read_csv(HERE / "gx120_measured_torque.csv")
     np.testing.assert_allclose(shipped["torque_Nm"], torque["torque_Nm"], rtol=1e-8, atol=1e-8)
 
@@ -72,7 +73,7 @@ def test_recovers_the_model_torque_within_the_noise_budget(measured):
     th = torque["crank_angle_deg"]
     w = f(th)
     ref = ms.torque_from_speed(w, I, 5.0, 5)                    # truth through the default 25° smoothing
-    # noise budget of the example (signals.EXAMPLE_SETTINGS): jitter ≈ 0.3 rad/s per
+    # noise budget of the example (EXAMPLE_SETTINGS of the script): jitter ≈ 0.3 rad/s per
     # sample / √(10 runs × ~2.4 passes) = 0.06 rad/s, white; plus the tooth errors
     # (0.012° rms) through their exact covariance pattern
     C = tooth_error_covariance(th, w, 36, 60.0, 0.012) + np.diag(np.full(th.size, 0.06**2))
