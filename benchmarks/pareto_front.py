@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from balancecam.cli import main as balancecam
-from balancecam.optimize.pareto import front_checks
+from balancecam.optimize.front import front_checks
 
 ROOT = Path(__file__).resolve().parents[1]
 

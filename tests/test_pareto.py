@@ -17,7 +17,7 @@ import pytest
 from balancecam import spring as sp
 from balancecam.cli import main as balancecam
 from balancecam.errors import UserError
-from balancecam.optimize import pareto
+from balancecam.optimize import front, pareto_report
 from balancecam.problem import load_problem, problem_from_payload, problem_payload
 from _coarse import coarse_optimal_text  # noqa: E402  (tests/_coarse.py)
 
@@ -36,7 +36,7 @@ def test_knee_of_a_quarter_circle_is_at_45_degrees():
     # sample is within half a step (0.0025 in x) of it.
     t = np.linspace(0, 0.5 * np.pi, 201)
     x, y = 1 - np.sin(t), 1 - np.cos(t)
-    i = pareto.knee_index(x, y)
+    i = front.knee_index(x, y)
     assert abs(x[i] - (1 - 1 / math.sqrt(2))) <= 0.0025
 
 
@@ -44,8 +44,8 @@ def test_knee_does_not_depend_on_units():
     # Scaling one axis (J → mJ) must not move the knee: axes are normalised.
     x = np.array([0.1, 0.3, 0.5, 0.9, 1.2])
     y = np.array([3.0, 1.0, 0.6, 0.3, 0.2])
-    assert pareto.knee_index(x, y) == pareto.knee_index(1e3 * x, y) == 1
-    assert pareto.knee_index(x[:2], y[:2]) is None  # no interior point
+    assert front.knee_index(x, y) == front.knee_index(1e3 * x, y) == 1
+    assert front.knee_index(x[:2], y[:2]) is None  # no interior point
 
 
 def test_dominated_mask_against_brute_force():
@@ -58,16 +58,16 @@ def test_dominated_mask_against_brute_force():
         feas = rng.random(12) > 0.2
         want = np.array([feas[p] and any(feas[q] and x[q] <= x[p] and y[q] <= y[p] and (x[q] < x[p] or y[q] < y[p])
                                          for q in range(12)) for p in range(12)])
-        np.testing.assert_array_equal(pareto.dominated_mask(x, y, feas), want)
+        np.testing.assert_array_equal(front.dominated_mask(x, y, feas), want)
 
 
 def test_epsilon_levels_uniform_between_floor_and_anchor():
-    eps = pareto.epsilon_levels(0.0, 1.5, 15)
+    eps = front.epsilon_levels(0.0, 1.5, 15)
     np.testing.assert_allclose(eps, 0.1 * np.arange(1, 15), rtol=1e-12)
     with pytest.raises(UserError, match="no trade-off"):
-        pareto.epsilon_levels(1.0, 1.0, 4)
+        front.epsilon_levels(1.0, 1.0, 4)
     with pytest.raises(UserError, match="at least 2"):
-        pareto.epsilon_levels(0.0, 1.0, 1)
+        front.epsilon_levels(0.0, 1.0, 1)
 
 
 def test_spring_mass_floor_is_the_lightest_spring_of_the_box():
@@ -76,9 +76,9 @@ def test_spring_mass_floor_is_the_lightest_spring_of_the_box():
     p = load_problem(PROBLEMS / "gx120_optimal.toml")
     rho = sp.get_material("chrome_silicon").density_kg_m3
     want = rho * math.pi**2 * 0.002**2 * 0.015 * 3.0 / 4.0
-    assert pareto.objective_floor(p, pareto.get_objective("spring_mass")) == pytest.approx(want, rel=1e-12)
+    assert front.objective_floor(p, front.get_objective("spring_mass")) == pytest.approx(want, rel=1e-12)
     # outer radius: the zero-lift cam surface, R0 (fixed 50 mm) − the 6201 roller's radius (32 mm / 2)
-    assert pareto.objective_floor(p, pareto.get_objective("outer_radius")) == pytest.approx(0.034, rel=1e-12)
+    assert front.objective_floor(p, front.get_objective("outer_radius")) == pytest.approx(0.034, rel=1e-12)
 
 
 def test_compare_with_front_positions():
@@ -86,20 +86,20 @@ def test_compare_with_front_positions():
     th = lambda x, y: {"values": {"friction_loss_J_per_cycle": x, "residual_velocity_std_rad_s": y}}
     col = "friction_loss_J_per_cycle"
     # at x = 0.4 the front interpolates linearly to (2.0 + 0.8) / 2 = 1.4
-    r = pareto.compare_with_front(fx, fy, th(0.4, 2.0), col)
+    r = pareto_report.compare_with_front(fx, fy, th(0.4, 2.0), col)
     assert r["position"] == "above" and r["front_std_rad_s"] == pytest.approx(1.4, rel=1e-12)
-    assert pareto.compare_with_front(fx, fy, th(0.4, 1.0), col)["position"] == "below"
-    assert pareto.compare_with_front(fx, fy, th(0.4, 1.401), col)["position"] == "on"
-    r = pareto.compare_with_front(fx, fy, th(1.3, 0.5), col)
+    assert pareto_report.compare_with_front(fx, fy, th(0.4, 1.0), col)["position"] == "below"
+    assert pareto_report.compare_with_front(fx, fy, th(0.4, 1.401), col)["position"] == "on"
+    r = pareto_report.compare_with_front(fx, fy, th(1.3, 0.5), col)
     assert r["position"] == "beyond-right" and r["thesis_at_or_above"]
-    assert not pareto.compare_with_front(fx, fy, th(1.3, 0.3), col)["thesis_at_or_above"]
+    assert not pareto_report.compare_with_front(fx, fy, th(1.3, 0.3), col)["thesis_at_or_above"]
 
 
 def test_front_checks_flag_an_increase():
     eps = np.array([0.1, 0.2, np.inf, 0.3])
-    ok = pareto.front_checks(eps, [3.0, 2.0, 0.5, 1.0], [True] * 4)
+    ok = front.front_checks(eps, [3.0, 2.0, 0.5, 1.0], [True] * 4)
     assert ok["monotone"] and ok["all_feasible"]
-    bad = pareto.front_checks(eps, [3.0, 2.0, 0.5, 2.5], [True, True, True, False])
+    bad = front.front_checks(eps, [3.0, 2.0, 0.5, 2.5], [True, True, True, False])
     assert not bad["monotone"] and bad["increases"] == [(1, 3)] and not bad["all_feasible"]
 
 
@@ -115,7 +115,7 @@ def test_every_shipped_problem_survives_the_trip_to_a_worker():
 
 def test_thesis_problem_is_found_next_to_the_optimal_one():
     # gx120_seed_design.toml has the same [engine], a [mechanism] and only constraint limits in [design]
-    cmp = pareto.find_compare_problem(PROBLEMS / "gx120_optimal.toml")
+    cmp = pareto_report.find_compare_problem(PROBLEMS / "gx120_optimal.toml")
     assert cmp is not None and cmp.name == "gx120_seed_design"
 
 
@@ -166,7 +166,7 @@ def test_coarse_front_is_monotone_feasible_and_above_the_thesis(coarse_front):
     std = np.array([float(r["residual_velocity_std_rad_s"]) for r in rows])
     fric = np.array([float(r["friction_loss_J_per_cycle"]) for r in rows])
     feas = np.array([r["feasible"] == "1" for r in rows])
-    chk = pareto.front_checks(eps, std, feas, summ["thesis"])
+    chk = front.front_checks(eps, std, feas, summ["thesis"])
     assert chk["all_feasible"] and chk["monotone"], (chk, std)
     # each ε point uses its friction budget (the ε-constraint is active: more
     # friction would buy smoothness) within the NLP's 1 % back-off
@@ -258,5 +258,5 @@ def test_every_objective_overrides_a_limit_the_nlp_and_the_check_both_know():
 
     env_fields = {f.name for f in dataclasses.fields(Envelope)}
     lim_fields = {f.name for f in dataclasses.fields(ConstraintsConfig)}
-    for obj in pareto.OBJECTIVES.values():
+    for obj in front.OBJECTIVES.values():
         assert obj.override in env_fields and obj.override in lim_fields, obj

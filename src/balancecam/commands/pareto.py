@@ -138,7 +138,7 @@ def plot_front(path: Path, result, thesis: dict | None, title: str) -> None:
 
 def resolve_compare(problem, problem_path: Path, compare: str | None):
     """The problem holding the thesis design (see ``--compare``), or None for 'none'."""
-    from ..optimize.pareto import find_compare_problem
+    from ..optimize.pareto_report import find_compare_problem
     from ..problem import load_problem
 
     if compare is not None:
@@ -165,7 +165,8 @@ def summary(result, thesis: dict | None, position: dict | None, problem, compare
 
 
 def run(args) -> int:
-    from ..optimize.pareto import compare_with_front, sweep, thesis_point
+    from ..optimize.pareto import sweep
+    from ..optimize.pareto_report import compare_with_front, thesis_point
     from ..output import result_dir, write_json
     from ..problem import load_problem
     from ..report import write_report

@@ -22,8 +22,11 @@ each from the NLP solution of the nearest already-solved level (a serial
 warm-start chain when K = 1), ``start="bound"`` from the solver's own start
 built from the convex relaxation (independent of the other points).
 
-The functions here take plain values; :mod:`balancecam.commands.pareto` is
-the command around them.
+This module runs the sweep (:func:`sweep`: the points, the worker processes or
+a dask cluster, the warm-start chains, the progress line); the front maths is
+:mod:`.front`, a point's design folder and the thesis comparison
+:mod:`.pareto_report`. The functions take plain values;
+:mod:`balancecam.commands.pareto` is the command around them.
 """
 
 from __future__ import annotations
@@ -33,122 +36,17 @@ import dataclasses
 import math
 import multiprocessing
 import sys
-import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import UserError
+from ..pipeline import solve_and_record
 from ..problem import problem_from_payload, problem_payload
-
-
-@dataclasses.dataclass(frozen=True)
-class Objective:
-    """A second objective of the front.
-
-    Attributes
-    ----------
-    name : str
-        Command-line name.
-    column : str
-        Column of ``pareto.csv`` (and key of :func:`point_values`).
-    override : str
-        Envelope / constraint field the ε level is written to.
-    unit, label : str
-        For tables and plots.
-    """
-
-    name: str
-    column: str
-    override: str
-    unit: str
-    label: str
-
-
-OBJECTIVES = {
-    "friction": Objective("friction", "friction_loss_J_per_cycle", "max_friction_loss_J", "J/cycle",
-                          "guide friction loss per cycle"),
-    "spring_mass": Objective("spring_mass", "spring_mass_kg", "max_spring_mass_kg", "kg",
-                             "spring mass (active coils)"),
-    "outer_radius": Objective("outer_radius", "outer_radius_m", "max_outer_radius_m", "m", "cam outer radius"),
-}
-
-DESIGN_COLUMNS = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m", "preload_N",
-                  "rate_N_per_m", "smoothing_window_deg", "base_radius_m", "max_lift_m")
-
-
-def get_objective(name: str) -> Objective:
-    """The :class:`Objective` called ``name`` (``friction``, ``spring_mass``, ``outer_radius``)."""
-    try:
-        return OBJECTIVES[name]
-    except KeyError:
-        raise UserError(f"--objective: {name!r} is not one of {', '.join(OBJECTIVES)}") from None
-
-
-def point_values(mech, ev) -> dict:
-    """Front coordinates and main design variables of one evaluated mechanism.
-
-    Parameters
-    ----------
-    mech : balancecam.design.Mechanism
-    ev : balancecam.design.Evaluation
-
-    Returns
-    -------
-    dict
-        ``residual_velocity_std_rad_s`` [rad/s], ``stock_velocity_std_rad_s``
-        [rad/s], ``friction_loss_J_per_cycle`` [J], ``spring_mass_kg`` [kg]
-        (active coils, as the constraint counts it), ``outer_radius_m`` [m] and
-        :data:`DESIGN_COLUMNS`.
-    """
-    sp = mech.spring
-    return {
-        "residual_velocity_std_rad_s": ev.metrics["residual_velocity_std_rad_s"],
-        "stock_velocity_std_rad_s": ev.metrics["stock_velocity_std_rad_s"],
-        "friction_loss_J_per_cycle": ev.metrics["friction_loss_J_per_cycle"],
-        "spring_mass_kg": mech.spring_mass_kg,
-        "outer_radius_m": ev.cam["outer_radius_m"],
-        "wire_diameter_m": sp.wire_diameter_m, "mean_diameter_m": sp.mean_diameter_m,
-        "active_coils": sp.active_coils, "free_length_m": sp.free_length_m, "preload_N": mech.preload_N,
-        "rate_N_per_m": mech.rate_N_per_m, "smoothing_window_deg": mech.smoothing_window_deg,
-        "base_radius_m": mech.base_radius_m, "max_lift_m": ev.cam["max_lift_m"],
-    }
-
-
-def objective_floor(problem, objective: Objective) -> float:
-    """The objective's value at which no balancing is possible (left end of the ε range).
-
-    Friction: 0 J (a zero-lift cam). Spring mass: the lightest spring of the
-    variable box, ρ π² d² D Na / 4 at the lower bounds. Outer radius: the
-    zero-lift cam's surface radius R0,min − r_roller [m].
-    """
-    from .. import spring as sp
-
-    v = problem.design.variables
-    if objective.name == "friction":
-        return 0.0
-    if objective.name == "spring_mass":
-        rho = sp.get_material(problem.mechanism.spring.material).density_kg_m3
-        return float(sp.wire_mass(v.wire_diameter_m.lower, v.mean_diameter_m.lower, v.active_coils.lower, rho))
-    lo = v.base_radius_m.value if v.base_radius_m.fixed else v.base_radius_m.lower
-    return float(lo - problem.mechanism.cam.roller_radius_m)
-
-
-def epsilon_levels(floor: float, anchor: float, points: int) -> np.ndarray:
-    """The ``points − 1`` ε levels below the anchor, ascending.
-
-    ``ε_j = floor + j (anchor − floor) / points`` for ``j = 1 … points − 1``:
-    uniform between the floor (excluded: nothing to balance with) and the
-    anchor's value (excluded: the anchor itself is the last point).
-    """
-    if points < 2:
-        raise UserError(f"--points: need at least 2 (the unconstrained design and one ε level), got {points}")
-    if not anchor > floor:
-        raise UserError(f"the unconstrained design's objective ({anchor:.4g}) is not above its floor "
-                        f"({floor:.4g}): there is no trade-off to sweep")
-    j = np.arange(1, points)
-    return floor + j * (anchor - floor) / points
+from .front import (OBJECTIVES, Objective, dominated_mask, epsilon_levels, get_objective, knee_index,
+                    objective_floor, point_values)
+from .pareto_report import design_files
+from .solve import neighbour_start, prepare
 
 
 # ---------------------------------------------------------------------------
@@ -189,9 +87,6 @@ def solve_point(problem, objective_name: str, epsilon: float | None, init: dict 
         solved again from the convex-bound start), ``init`` (start values for neighbours, or None) and
         ``files`` {name: bytes}.
     """
-    from ..pipeline import solve_and_record
-    from .solve import neighbour_start
-
     if isinstance(problem, dict):
         problem = problem_from_payload(problem)
     obj = OBJECTIVES[objective_name]
@@ -224,39 +119,9 @@ def solve_point(problem, objective_name: str, epsilon: float | None, init: dict 
 
 def prepare_point(problem, objective_name: str) -> None:
     """Generate the sweep's NLP in this worker while the anchor is solved in another (no result)."""
-    from .solve import prepare
-
     if isinstance(problem, dict):
         problem = problem_from_payload(problem)
     prepare(problem, {OBJECTIVES[objective_name].override: math.inf})
-
-
-def design_files(design, html: bool = True) -> dict:
-    """A point's design folder (the solve format plus its report) as {file name: bytes}.
-
-    Parameters
-    ----------
-    design : tuple
-        (problem or its :func:`problem_payload`, mechanism or None, evaluation
-        or None, record), as :func:`solve_point` keeps it.
-    html : bool
-        Include ``report.html``.
-    """
-    from ..output import write_json
-    from ..record import write_design
-    from ..report import write_report
-
-    problem, mechanism, evaluation, record = design
-    if isinstance(problem, dict):
-        problem = problem_from_payload(problem)
-    with tempfile.TemporaryDirectory(prefix="balancecam-point-") as tmp:
-        tmp = Path(tmp)
-        if mechanism is not None:
-            write_design(tmp, problem, mechanism, evaluation, record)
-        else:
-            write_json(tmp / "design.json", record)
-        write_report(tmp, html=html)
-        return {p.name: p.read_bytes() for p in sorted(tmp.iterdir()) if p.is_file()}
 
 
 # ---------------------------------------------------------------------------
@@ -323,55 +188,11 @@ class ParetoResult:
                 np.array([p["values"]["residual_velocity_std_rad_s"] for p in pts]))
 
 
-def dominated_mask(x, y, feasible, rtol: float = 1e-9) -> np.ndarray:
-    """Which feasible points are dominated (both objectives minimised).
-
-    Point p is dominated when a feasible q has x_q ≤ x_p and y_q ≤ y_p with
-    at least one strictly smaller (beyond ``rtol`` relative, so round-off ties
-    are not counted). Infeasible points are never "dominated" (they are
-    reported as failed instead).
-    """
-    x, y, feasible = np.asarray(x, float), np.asarray(y, float), np.asarray(feasible, bool)
-    out = np.zeros(x.size, dtype=bool)
-    tx, ty = rtol * np.max(np.abs(x[feasible]), initial=1.0), rtol * np.max(np.abs(y[feasible]), initial=1.0)
-    for p in np.flatnonzero(feasible):
-        q = feasible & (x <= x[p] + tx) & (y <= y[p] + ty) & ((x < x[p] - tx) | (y < y[p] - ty))
-        out[p] = bool(q.any())
-    return out
-
-
-def knee_index(x, y) -> int | None:
-    """Index of the knee: the point farthest from the chord between the front's ends.
-
-    Both axes are normalised to [0, 1] over the front first (so the units do
-    not decide the knee); the distance is the perpendicular distance to the
-    straight line through the two end points (Das 1999, the "normal boundary"
-    knee; Branke et al. 2004). Returns None for fewer than three points or a
-    degenerate front.
-    """
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    if x.size < 3 or np.ptp(x) <= 0 or np.ptp(y) <= 0:
-        return None
-    u, v = (x - x.min()) / np.ptp(x), (y - y.min()) / np.ptp(y)
-    i0, i1 = int(np.argmin(x)), int(np.argmax(x))
-    dx, dy = u[i1] - u[i0], v[i1] - v[i0]
-    d = np.abs(dx * (v - v[i0]) - dy * (u - u[i0])) / math.hypot(dx, dy)
-    return int(np.argmax(d))
-
-
-def front_std_at(front_x, front_y, x: float) -> float | None:
-    """The front's residual std at objective value ``x`` by linear interpolation (None outside its range)."""
-    fx, fy = np.asarray(front_x, float), np.asarray(front_y, float)
-    if fx.size == 0 or x < fx.min() or x > fx.max():
-        return None
-    return float(np.interp(x, fx, fy))
-
-
 def _executor(workers: int, scheduler: str | None):
     """(executor or None for in-process, points at once, closer)."""
     if scheduler:
         try:
-            from dask.distributed import Client
+            from dask.distributed import Client  # lazy: dask is an optional heavy dependency
         except ImportError:
             raise UserError("--scheduler needs dask.distributed: pip install 'balancecam[dask]' "
                             "(or pip install 'dask[distributed]')") from None
@@ -548,123 +369,3 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
         if i == shown and kept is not None:
             p["files"] = design_files(kept, html != "none")
     return ParetoResult(obj, pts, knee, floor, wall, k, start)
-
-
-# ---------------------------------------------------------------------------
-# the thesis' design for comparison
-# ---------------------------------------------------------------------------
-
-
-def find_compare_problem(problem_path: Path):
-    """The thesis-design problem next to ``problem_path``: same engine, a [mechanism], nothing to optimise.
-
-    "Nothing to optimise": no ``[design]``, or a ``[design]`` that only sets
-    constraint limits (its ``[design.variables]`` are the defaults), as
-    ``gx120_seed_design.toml``, which holds the thesis' design to the same
-    checks as the optimum.
-
-    Returns the loaded problem or None. Files are tried in name order; the
-    first whose ``[engine]`` equals the given problem's is taken.
-    """
-    from ..errors import ProblemError
-    from ..problem import has_design_variables, load_problem
-
-    problem_path = Path(problem_path)
-    base = load_problem(problem_path)
-    for cand in sorted(problem_path.parent.glob("*.toml")):
-        if cand.resolve() == problem_path.resolve():
-            continue
-        try:
-            p = load_problem(cand)
-        except (ProblemError, UserError):
-            continue
-        if p.mechanism is not None and p.engine == base.engine and not has_design_variables(p):
-            return p
-    return None
-
-
-def thesis_point(problem, compare=None) -> dict:
-    """The thesis' construction (:func:`balancecam.seed.seed_design`) on ``problem``'s engine and limits.
-
-    Parameters
-    ----------
-    problem : balancecam.problem.Problem
-        The swept problem (its engine at the verification step and its
-        ``[design.constraints]`` are used).
-    compare : balancecam.problem.Problem, optional
-        Whose ``[mechanism]`` (spring, preload, roller, guides, construction
-        settings) is the thesis design; default: ``problem``'s own mechanism
-        with the ``[mechanism.seed]`` defaults (the thesis' Table 7 values).
-
-    Returns
-    -------
-    dict
-        :func:`point_values` plus ``feasible``, ``violated`` (constraint
-        names) and ``problem`` (the mechanism's source).
-    """
-    from ..seed import seed_design
-
-    src = compare if compare is not None else problem
-    eng = dataclasses.replace(problem.engine, crank_step_deg=problem.design.solver.verify_step_deg)
-    hybrid = src.replace(engine=eng, design=problem.design)
-    hybrid = dataclasses.replace(hybrid, path=problem.path)
-    sd = seed_design(hybrid)
-    vals = point_values(sd.mechanism, sd.evaluation)
-    bad = [k for k, c in sd.evaluation.constraints.items() if not c["satisfied"]]
-    return {"values": vals, "feasible": not bad, "violated": bad, "problem": src.name}
-
-
-def compare_with_front(front_x, front_y, thesis: dict, column: str) -> dict:
-    """Where the thesis' design lies relative to the front.
-
-    Returns ``{"position": "above" | "on" | "below" | "beyond-right" |
-    "beyond-left", "front_std_rad_s": interpolated std or None,
-    "thesis_std_rad_s", "thesis_objective"}``. "on" means within 0.5 % of the
-    front's std (the NLP/verification agreement is ~0.3 %); beyond-right
-    compares with the front's best (smoothest) point, beyond-left with its
-    leftmost point.
-    """
-    tx, ty = thesis["values"][column], thesis["values"]["residual_velocity_std_rad_s"]
-    fx, fy = np.asarray(front_x, float), np.asarray(front_y, float)
-    ref = front_std_at(fx, fy, tx)
-    if ref is None:
-        pos = "beyond-right" if fx.size and tx > fx.max() else "beyond-left"
-        ref_y = float(fy[np.argmax(fx)] if pos == "beyond-right" else fy[np.argmin(fx)]) if fx.size else None
-        return {"position": pos, "front_std_rad_s": ref_y, "thesis_std_rad_s": ty, "thesis_objective": tx,
-                "thesis_at_or_above": ref_y is not None and ty >= ref_y * (1 - 5e-3)}
-    pos = "on" if abs(ty - ref) <= 5e-3 * ref else ("above" if ty > ref else "below")
-    return {"position": pos, "front_std_rad_s": ref, "thesis_std_rad_s": ty, "thesis_objective": tx,
-            "thesis_at_or_above": pos in ("on", "above")}
-
-
-def front_checks(eps, std, feasible, thesis_position: dict | None = None, rtol: float = 1e-3) -> dict:
-    """The acceptance checks of a swept front (used by the tests and benchmarks/pareto_front.py).
-
-    Parameters
-    ----------
-    eps : array_like
-        ε level of each point (inf for the unconstrained anchor).
-    std : array_like
-        Residual speed std of each point at the verification step [rad/s].
-    feasible : array_like of bool
-    thesis_position : dict, optional
-        :func:`compare_with_front`'s result.
-    rtol : float
-        Relative slack for "non-increasing": a point may exceed its
-        smaller-budget neighbour by this fraction (the NLP stops at IPOPT's
-        tolerance and the verification differs from the NLP by ~0.3 %, far
-        above the differences this allows between neighbours' round-off).
-
-    Returns
-    -------
-    dict
-        ``all_feasible``, ``monotone`` (std non-increasing as ε grows),
-        ``increases`` (index pairs that break it), ``thesis_at_or_above``.
-    """
-    eps, std, feasible = np.asarray(eps, float), np.asarray(std, float), np.asarray(feasible, bool)
-    order = np.argsort(eps, kind="stable")
-    s = std[order]
-    bad = [(int(order[i]), int(order[i + 1])) for i in range(s.size - 1)
-           if not (s[i + 1] <= s[i] * (1 + rtol))]
-    return {"all_feasible": bool(feasible.all()), "monotone": not bad, "increases": bad,
-            "thesis_at_or_above": None if thesis_position is None else bool(thesis_position["thesis_at_or_above"])}
