@@ -12,8 +12,9 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "balancecam"
 
 #: The physics layer: engine, spring, cam, mechanism, dynamics, machine elements, the design
-#: model's constraint registry and the measurement-chain and variability models.
-PHYSICS_PREFIXES = ("balancecam.engine", "balancecam.elements")
+#: model's constraint registry, the measurement-chain and variability models and the
+#: trigger-wheel chain that turns records into speed and torque (measured/).
+PHYSICS_PREFIXES = ("balancecam.engine", "balancecam.elements", "balancecam.measured")
 PHYSICS_MODULES = {"balancecam.spring", "balancecam.cam", "balancecam.mechanism", "balancecam.dynamics",
                    "balancecam.instrument", "balancecam.variability", "balancecam.constraints",
                    "balancecam.signals"}
@@ -90,7 +91,8 @@ def test_the_graph_is_read():
     edges = _graph()
     assert "balancecam.optimize.nlp" in edges["balancecam.optimize.solve"]
     assert "balancecam.engine.config" in edges["balancecam.engine.model"]
-    assert "balancecam.pipeline" in edges["balancecam.optimize.pareto"]   # a lazy import counts
+    assert "balancecam.pipeline" in edges["balancecam.optimize.pareto"]
+    assert "balancecam.optimize.pareto" in edges["balancecam.commands.pareto"]   # a lazy import counts
 
 
 def test_no_import_cycle():
