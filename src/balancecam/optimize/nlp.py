@@ -936,16 +936,17 @@ def _ipopt_options(settings: NLPSettings) -> dict:
 
 
 #: IPOPT's warm start (a prepared NLP is solved again from a neighbour's primal and dual
-#: solution): the start's multipliers are used, its point is pushed only 1e-6 inside its bounds,
+#: solution): the start's multipliers are used, its point is pushed 1e-3 inside its bounds,
 #: and the barrier starts small (1e-5) and falls monotonically, since the start is near an
-#: optimum. Measured on gx120_optimal: a discrete candidate's re-solve 17 iterations instead of
-#: 193 (named start, cold options); the 14 ε levels of the friction front 50.6 s of IPOPT in
-#: all, serial, against 86.0 s with the adaptive barrier; the cold continuous solve 50
-#: iterations either way (43 with the cold options). A far neighbour (a coarse front's jumps)
-#: can take thousands of iterations on these options: :class:`PreparedNLP` stops the warm
+#: optimum. Measured on gx120_optimal's 15-point friction front: with a 1e-6 push the level
+#: where the wire diameter leaves its upper bound (1.69 J, started from 1.88 J) took 294
+#: iterations warm (pinned at the bound by its multiplier), with 1e-4 74, with 1e-3 28;
+#: the other levels 9–34 either way, the anchor 50 (67 with 1e-6), a discrete candidate's
+#: re-solve 10–20. The whole front took 305 iterations against 1016. A far neighbour can
+#: still take many iterations on these options: :class:`PreparedNLP` stops the warm
 #: attempt early and solves cold instead.
-WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-6,
-                      "ipopt.warm_start_mult_bound_push": 1e-6,
+WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-3,
+                      "ipopt.warm_start_mult_bound_push": 1e-3,
                       "ipopt.mu_strategy": "monotone", "ipopt.mu_init": 1e-5}
 
 

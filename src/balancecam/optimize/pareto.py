@@ -95,13 +95,13 @@ def solve_point(problem, objective_name: str, epsilon: float | None, init: dict 
     t0 = time.perf_counter()
     outcome, record = solve_and_record(problem, progress=False, init=init, overrides=overrides)
     retried = False
-    if outcome.status != "optimal" and init is not None:
+    if outcome.status != "optimal" and init:
         # a warm start from a neighbour can lead IPOPT astray (restoration failure): try the bound start
         outcome, record = solve_and_record(problem, progress=False, init=None, overrides=overrides)
         retried = True
     seconds = time.perf_counter() - t0
     record["pareto"] = {"objective": obj.name, "epsilon": epsilon, "override": obj.override,
-                        "start": "bound" if init is None or retried else "nearest", "retried_from_bound": retried}
+                        "start": "bound" if not init or retried else "nearest", "retried_from_bound": retried}
     ok = outcome.status == "optimal"
     result = {"status": outcome.status, "solver_status": outcome.nlp.solver_status, "epsilon": epsilon,
               "seconds": seconds, "iterations": outcome.nlp.iterations, "retried": retried,
@@ -318,14 +318,16 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
         else:
             # chains of neighbouring levels, one per worker, each point started from the previous
             # point of its chain (a warm start is only as good as its neighbour is near). The top
-            # chain starts below the anchor, the second at the smallest budget from a flat lift,
+            # chain starts below the anchor, the second at the smallest budget from the convex
+            # bound's start (as solve's; measured on gx120_optimal: 53 IPOPT iterations there,
+            # against 128 from a flat lift),
             # any further ones spread between; a chain that finishes takes the pending level
             # nearest its last, so the chains walk towards each other and meet where the work
             # balances. With --start bound every point starts from the convex bound instead.
             asc = sorted(pending)
             n = min(k, len(asc))
             firsts = [asc[-1]] + [asc[round((i - 1) * len(asc) / (n - 1))] for i in range(1, n)]
-            flat = {"lift_nodes": np.zeros(problem.design.lift.nodes)}
+            from_bound = {}   # an empty start: solve_problem's convex-bound start, not the nearest point
             running = {}
 
             def submit(c, eps, init):
@@ -336,7 +338,7 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
                 progress.update(started=1)
 
             for c, eps in enumerate(firsts):
-                submit(c, eps, flat if c else None)
+                submit(c, eps, from_bound if c else None)
             while running:
                 done = next(cf.as_completed(running))
                 c, last = running.pop(done)
