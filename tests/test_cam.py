@@ -10,6 +10,7 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 from balancecam import cam
+from balancecam.construction import thesis_cam
 from balancecam.errors import UserError
 
 # --------------------------------------------------------------------------
@@ -296,8 +297,8 @@ def torque_work(theta):
 @pytest.mark.parametrize("convention, factor", [("energy", 1.0), ("thesis", 0.5)])
 def test_thesis_construction_conserves_energy(convention, factor):
     deg = np.arange(0, 720, 1.0)
-    res = cam.thesis_cam(deg, torque_profile(np.radians(deg)), K, P, R0, RROLL, step_deg=1.0,
-                         gear_ratio=2.0, torque_convention=convention, smoothing="none")
+    res = thesis_cam(deg, torque_profile(np.radians(deg)), K, P, R0, RROLL, step_deg=1.0,
+                     gear_ratio=2.0, torque_convention=convention, smoothing="none")
     lift = res.lift_m
     # discrete identity of Eq. 107: F_s(r_{i-1}) (r_i - r_{i-1}) = T_cam,i dphi (rounding only)
     fs = K * lift[:-1] + P
@@ -309,8 +310,8 @@ def test_thesis_construction_conserves_energy(convention, factor):
     w = factor * torque_work(res.crank_angle_rad)
     np.testing.assert_allclose(res.stored_energy_J, w, atol=5e-3 * np.ptp(w))
     # ... and first order: at a 10 deg step the error is ~10x larger, not smaller
-    coarse = cam.thesis_cam(deg, torque_profile(np.radians(deg)), K, P, R0, RROLL, step_deg=10.0,
-                            torque_convention=convention, smoothing="none")
+    coarse = thesis_cam(deg, torque_profile(np.radians(deg)), K, P, R0, RROLL, step_deg=10.0,
+                        torque_convention=convention, smoothing="none")
     e1 = np.abs(res.stored_energy_J - w).max()
     e10 = np.abs(coarse.stored_energy_J - factor * torque_work(coarse.crank_angle_rad)).max()
     assert 4 * e1 < e10 < 20 * e1
@@ -319,7 +320,7 @@ def test_thesis_construction_conserves_energy(convention, factor):
 def test_thesis_construction_closure_and_reporting():
     deg = np.arange(0, 720, 5.0)
     tq = torque_profile(np.radians(deg)) + 1.0  # a mean load of 1 N m
-    res = cam.thesis_cam(deg, tq, K, P, R0, RROLL)  # Table 7: 10 deg step, 12-point movmean
+    res = thesis_cam(deg, tq, K, P, R0, RROLL)  # Table 7: 10 deg step, 12-point movmean
     assert res.radius_m.size == 73 and res.lift_law.basis.n_params == 72
     np.testing.assert_allclose(res.mean_torque_removed_Nm, 1.0, rtol=1e-9)  # zero-mean profile + 3
     # closure: with the mean removed the cam nearly closes; the residual is the Euler
@@ -327,7 +328,7 @@ def test_thesis_construction_closure_and_reporting():
     assert abs(res.closure_error_m) < 1e-3
     np.testing.assert_allclose(res.detrend_m, res.closure_error_m, rtol=0)
     # without subtracting the mean, 1 N m x 4 pi rad = 12.6 J goes into the spring: it cannot close
-    open_ = cam.thesis_cam(deg, tq, K, P, R0, RROLL, subtract_mean=False, torque_convention="energy")
+    open_ = thesis_cam(deg, tq, K, P, R0, RROLL, subtract_mean=False, torque_convention="energy")
     u_end = P * open_.closure_error_m + 0.5 * K * open_.closure_error_m**2
     np.testing.assert_allclose(u_end, 1.0 * 4 * np.pi, rtol=0.05)  # Euler at 10 deg, a few %
     # the fitted law passes through the detrended nodes
@@ -342,12 +343,12 @@ def test_thesis_construction_closure_and_reporting():
     assert res.check["spring_force_positive"]
     # the thesis' own preload of 242 N cannot give back 4 x more energy than P^2/(2k):
     # the spring force goes through zero and that is reported
-    weak = cam.thesis_cam(deg, 4 * tq, K, 242.0, R0, RROLL)
+    weak = thesis_cam(deg, 4 * tq, K, 242.0, R0, RROLL)
     assert not weak.check["spring_force_positive"]
     with pytest.raises(UserError):
-        cam.thesis_cam(deg, tq, K, P, R0, RROLL, step_deg=7.0)
+        thesis_cam(deg, tq, K, P, R0, RROLL, step_deg=7.0)
     with pytest.raises(UserError):
-        cam.thesis_cam(deg, tq, K, P, R0, RROLL, torque_convention="bogus")
+        thesis_cam(deg, tq, K, P, R0, RROLL, torque_convention="bogus")
 
 
 def test_thesis_smoothing_options_agree():
@@ -356,6 +357,6 @@ def test_thesis_smoothing_options_agree():
     deg = np.arange(0, 720, 10.0)
     rng = np.random.default_rng(5)
     tq = torque_profile(np.radians(deg)) + 0.2 * rng.normal(size=deg.size)
-    a = cam.thesis_cam(deg, tq, K, P, R0, RROLL, smoothing="movmean")
-    b = cam.thesis_cam(deg, tq, K, P, R0, RROLL, smoothing="box")
+    a = thesis_cam(deg, tq, K, P, R0, RROLL, smoothing="movmean")
+    b = thesis_cam(deg, tq, K, P, R0, RROLL, smoothing="box")
     assert np.abs(a.lift_m - b.lift_m).max() < 0.005 * np.ptp(a.lift_m)

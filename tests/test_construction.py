@@ -3,7 +3,7 @@
 Sources of the independent values: the moving average of 12 values is MATLAB's
 ``movmean`` as :func:`balancecam.cam.moving_average_matrix` writes it (an
 explicit averaging matrix, no Fourier factor); the construction is
-:func:`balancecam.cam.thesis_cam` / ``design-seed`` (Eq. 102–111 as a loop);
+:func:`balancecam.construction.thesis_cam` / ``design-seed`` (Eq. 102–111 as a loop);
 the problem is problems/gx120_seed_design.toml (thesis Tables 6–7, §4.3.1).
 """
 
@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from balancecam import cam
+from balancecam.construction import construction_lift, construction_residuals
 from balancecam.engine.model import run_engine
 from balancecam.errors import UserError
 from balancecam.optimize.solve import solve_problem
@@ -58,13 +59,13 @@ def test_construction_function_is_thesis_cam(seed):
     problem, cycle, sd = seed
     m = sd.mechanism
     t = cycle.total_Nm[::20]  # the 0.5° engine at the construction's 10° points
-    out = cam.construction_lift(t, 12, m.rate_N_per_m, m.preload_N, cycle.gear_ratio, 10.0, "thesis")
+    out = construction_lift(t, 12, m.rate_N_per_m, m.preload_N, cycle.gear_ratio, 10.0, "thesis")
     np.testing.assert_allclose(out["lift_m"], sd.construction.lift_m, rtol=0, atol=1e-12)
     np.testing.assert_allclose(out["closure_error_m"], sd.construction.closure_error_m, rtol=1e-9)
     np.testing.assert_allclose(out["knots_m"], sd.construction.lift_law.params, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(cam.construction_residuals(out["lift_m"], out["torque_cam_Nm"], m.rate_N_per_m,
-                                                          m.preload_N, out["cam_step_rad"]), 0.0, atol=1e-12)
-    energy = cam.construction_lift(t, 12, m.rate_N_per_m, m.preload_N, cycle.gear_ratio, 10.0, "energy")
+    np.testing.assert_allclose(construction_residuals(out["lift_m"], out["torque_cam_Nm"], m.rate_N_per_m,
+                                                      m.preload_N, out["cam_step_rad"]), 0.0, atol=1e-12)
+    energy = construction_lift(t, 12, m.rate_N_per_m, m.preload_N, cycle.gear_ratio, 10.0, "energy")
     np.testing.assert_allclose(energy["torque_cam_Nm"][:-1], 2.0 * np.asarray(out["torque_cam_Nm"][:-1]), rtol=1e-12)
 
 
@@ -72,11 +73,11 @@ def test_construction_numpy_equals_casadi(seed):
     _, cycle, sd = seed
     t = cycle.total_Nm[::20]
     p, k, P = ca.SX.sym("p"), ca.SX.sym("k"), ca.SX.sym("P")
-    sym = cam.construction_lift(t, p, k, P, 2.0, 10.0, "energy")
+    sym = construction_lift(t, p, k, P, 2.0, 10.0, "energy")
     f = ca.Function("f", [p, k, P], [ca.vertcat(*sym["knots_m"]), sym["closure_error_m"]])
     for args in ((12.0, 24.2e3, 647.3), (9.4, 15e3, 900.0)):
         knots, closure = f(*args)
-        num = cam.construction_lift(t, *args, 2.0, 10.0, "energy")
+        num = construction_lift(t, *args, 2.0, 10.0, "energy")
         np.testing.assert_allclose(np.asarray(knots).ravel(), num["knots_m"], rtol=0, atol=1e-14)
         np.testing.assert_allclose(float(closure), num["closure_error_m"], rtol=1e-12)
 
@@ -85,7 +86,7 @@ def test_construction_never_closes_by_itself(seed):
     # P c + k c²/2 = k/2 Σ Δs² (docs/design.md): the closure of the forward Euler is positive
     _, cycle, sd = seed
     m = sd.mechanism
-    out = cam.construction_lift(cycle.total_Nm[::20], 12, m.rate_N_per_m, m.preload_N, 2.0, 10.0, "thesis")
+    out = construction_lift(cycle.total_Nm[::20], 12, m.rate_N_per_m, m.preload_N, 2.0, 10.0, "thesis")
     s, c = np.asarray(out["lift_m"]), out["closure_error_m"]
     np.testing.assert_allclose(m.preload_N * c + 0.5 * m.rate_N_per_m * c * c,
                                0.5 * m.rate_N_per_m * np.sum(np.diff(s) ** 2), rtol=1e-9)

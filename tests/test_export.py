@@ -14,6 +14,7 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 from balancecam import cam, export
+from balancecam.construction import thesis_cam
 from balancecam.cli import main
 from balancecam.errors import UserError
 
@@ -29,7 +30,7 @@ def design_lift_table():
     deg = np.arange(0, 720, 5.0)
     th = np.radians(deg)
     tq = 1.5 * np.cos(th / 2 - 3.3) + 1.0 * np.cos(th - 0.6) + 0.6 * np.cos(1.5 * th + 0.2)
-    res = cam.thesis_cam(deg, tq, 24.2e3, 600.0, R0, RR, torque_convention="energy")
+    res = thesis_cam(deg, tq, 24.2e3, 600.0, R0, RR, torque_convention="energy")
     a = np.arange(0, 361, 2.0)
     return a, res.lift_law(np.radians(a))[0]
 

@@ -1,6 +1,6 @@
 """The thesis' own design (§4.2–4.3, Eq. 102–111) for a problem's engine, simulated honestly.
 
-The construction is :func:`balancecam.cam.thesis_cam`; this module chooses
+The construction is :func:`balancecam.construction.thesis_cam`; this module chooses
 where the preload applies, builds the :class:`~balancecam.design.Mechanism`
 and runs the checking simulation, including the preload study of §4.5.2 (the
 same cam with other preloads).
@@ -13,7 +13,7 @@ import dataclasses
 import numpy as np
 from scipy.optimize import brentq
 
-from .cam import thesis_cam
+from .construction import thesis_cam
 from .design import Mechanism, evaluate, mechanism_from_problem
 from .engine.model import run_engine
 from .errors import UserError
@@ -22,7 +22,7 @@ from .optimize.config import ConstraintsConfig
 
 @dataclasses.dataclass
 class SeedDesign:
-    construction: object          # balancecam.cam.ThesisCam
+    construction: object          # balancecam.construction.ThesisCam
     mechanism: Mechanism
     evaluation: object            # balancecam.design.Evaluation
     base_pitch_radius_m: float    # smallest pitch radius of the construction

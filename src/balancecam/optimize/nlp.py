@@ -42,7 +42,8 @@ import numpy as np
 from .. import constraints as cons
 from .. import spring as sp
 from ..mechanism import follower_effective_mass
-from ..cam import PeriodicSpline, construction_lift, construction_residuals
+from ..cam import PeriodicSpline
+from ..construction import construction_lift, construction_residuals
 from .lift import LiftBasis
 
 SPRING_VARIABLES = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m", "preload_N")
