@@ -1,6 +1,7 @@
 """Tests of balancecam.cam: geometry against closed forms and geometric contact,
-lift laws against scipy, smoothing against the discrete moving average, the thesis'
-construction against energy conservation, NumPy against CasADi."""
+lift laws against scipy, smoothing against the discrete moving average, NumPy
+against CasADi; and of the thesis' construction (balancecam.construction)
+against energy conservation."""
 
 import math
 

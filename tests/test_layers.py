@@ -14,10 +14,10 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "balancecam"
 #: The physics layer: engine, spring, cam, the thesis' cam construction, mechanism, dynamics,
 #: machine elements, the design model's constraint registry and the measurement-chain and
 #: variability models.
-PHYSICS_PREFIXES = ("balancecam.engine", "balancecam.elements")
-PHYSICS_MODULES = {"balancecam.spring", "balancecam.cam", "balancecam.construction", "balancecam.mechanism",
-                   "balancecam.dynamics", "balancecam.instrument", "balancecam.variability",
-                   "balancecam.constraints", "balancecam.signals"}
+PHYSICS_PREFIXES = ("balancecam.engine", "balancecam.elements", "balancecam.cam")
+PHYSICS_MODULES = {"balancecam.spring", "balancecam.construction", "balancecam.mechanism", "balancecam.dynamics",
+                   "balancecam.instrument", "balancecam.variability", "balancecam.constraints",
+                   "balancecam.signals"}
 #: What every layer may use: exceptions, the NumPy/CasADi operator shim, the config schema, file helpers.
 FOUNDATION = {"balancecam", "balancecam.errors", "balancecam._backend", "balancecam.schema", "balancecam.output"}
 CLI_PREFIXES = ("balancecam.commands", "balancecam.cli", "balancecam.__main__")
