@@ -13,6 +13,7 @@ from scipy.interpolate import CubicSpline
 from balancecam import cam
 from balancecam.construction import thesis_cam
 from balancecam.errors import UserError
+from balancecam.mechanism import tan_pressure_angle
 
 # --------------------------------------------------------------------------
 # eccentric circle cam: closed forms
@@ -54,6 +55,15 @@ def test_eccentric_cam_closed_forms(e):
     px, py = cam.pitch_point(phi, s, r0, e)
     np.testing.assert_allclose(np.hypot(px - EPS, py), RC + RR, rtol=1e-12)
     np.testing.assert_allclose(cam.pitch_radius(s, r0, e), np.hypot(px, py), rtol=1e-12)
+
+
+@pytest.mark.parametrize("e", [0.0, 0.006, -0.004])
+def test_mechanism_pressure_angle_tangent_is_the_cams(e):
+    # the mechanism's tan(psi) (crank-angle derivative, gear ratio) against the same closed form
+    r0, g = 0.045, 2.0
+    phi = np.linspace(0, 2 * np.pi, 721)
+    s, s1, _, psi = eccentric(phi, e, r0)
+    np.testing.assert_allclose(tan_pressure_angle(s, s1 / g, r0, g, e), np.tan(psi), rtol=1e-10, atol=1e-14)
 
 
 def test_eccentric_cam_max_pressure_angle_from_fitted_law():

@@ -18,6 +18,7 @@ energy invariant across the gears is T_crank dθ = T_cam dφ (README, Convention
 from __future__ import annotations
 
 from ._backend import ops, smooth_abs, smooth_sign
+from .cam import pitch_tangent
 
 
 def crank_derivatives(s_phi, s_phi2, gear_ratio):
@@ -96,10 +97,12 @@ def tan_pressure_angle(s, s_theta, base_radius_m, gear_ratio, offset_m=0.0):
     -----
     tan ψ = (s_φ − e) / (√(R0² − e²) + s) with s_φ = g s_θ (Norton, *Cam Design
     and Manufacturing Handbook*, Eq. 7.1); for e = 0 this is the thesis'
-    tan φ = T_cam / (r F_s) of Eq. 103–106 with r = R0 + s.
+    tan φ = T_cam / (r F_s) of Eq. 103–106 with r = R0 + s. The geometry is the
+    cam's: the two sides are those of the pitch curve's tangent
+    (:func:`balancecam.cam.pitch_tangent`), as in :func:`balancecam.cam.pressure_angle`.
     """
-    d0 = (base_radius_m**2 - offset_m**2) ** 0.5
-    return (gear_ratio * s_theta - offset_m) / (d0 + s)
+    along, across = pitch_tangent(s, gear_ratio * s_theta, base_radius_m, offset_m)
+    return along / across
 
 
 def guide_friction_factor(s, guide_spacing_m, guide_overhang_m, mu_bushing, mu_guide):

@@ -20,7 +20,8 @@ built from these, is :mod:`balancecam.construction`.
 """
 
 from .geometry import (cam_angle, cam_surface, crank_angle, pitch_curvature, pitch_curvature_radius, pitch_point,
-                       pitch_radius, pressure_angle, profile_check, surface_curvature_radius, undercut_margin)
+                       pitch_radius, pitch_tangent, pressure_angle, profile_check, surface_curvature_radius,
+                       undercut_margin)
 from .lift import FourierSeries, PeriodicLift, PeriodicSpline
 from .smoothing import (MOVING_AVERAGE_ENDPOINTS, SMOOTHING_KINDS, equivalent_points, moving_average,
                         moving_average_factor, moving_average_matrix, resample_periodic, smooth_moving_average,
@@ -28,7 +29,7 @@ from .smoothing import (MOVING_AVERAGE_ENDPOINTS, SMOOTHING_KINDS, equivalent_po
 
 __all__ = [
     # geometry
-    "cam_angle", "crank_angle", "pitch_point", "pitch_radius", "pressure_angle", "pitch_curvature",
+    "cam_angle", "crank_angle", "pitch_point", "pitch_radius", "pitch_tangent", "pressure_angle", "pitch_curvature",
     "pitch_curvature_radius", "surface_curvature_radius", "undercut_margin", "cam_surface", "profile_check",
     # lift laws
     "PeriodicSpline", "FourierSeries", "PeriodicLift",

@@ -126,6 +126,32 @@ def pitch_radius(s, base_radius, offset=0.0):
     return ops(d, offset).sqrt(d * d + offset * offset)
 
 
+def pitch_tangent(s, s1, base_radius, offset=0.0):
+    r"""Tangent ``dP/dphi`` of the pitch curve in the follower's frame [m/rad].
+
+    Parameters
+    ----------
+    s : array_like or casadi
+        Lift [m].
+    s1 : array_like or casadi
+        ds/dphi [m/rad].
+    base_radius : float or casadi
+        Base pitch radius ``R0`` [m].
+    offset : float, default 0
+        Follower offset ``e`` [m].
+
+    Returns
+    -------
+    along, across : array_like or casadi
+        Components of :math:`P' = (s' - e)\,u + d\,v` along the follower axis
+        ``u`` (:math:`s' - e`) and across it (:math:`d = \sqrt{R_0^2 - e^2} + s`)
+        [m/rad]. The pressure angle is the tangent's angle from ``v``,
+        :math:`\tan\psi = (s' - e)/d` (:func:`pressure_angle`; the mechanism's
+        forces use the tangent itself, :func:`balancecam.mechanism.tan_pressure_angle`).
+    """
+    return s1 - offset, _along(base_radius, offset) + s
+
+
 def pressure_angle(s, s1, base_radius, offset=0.0):
     r"""Pressure angle of a translating roller follower [rad], signed.
 
@@ -157,8 +183,8 @@ def pressure_angle(s, s1, base_radius, offset=0.0):
     For ``e = 0`` this is :math:`\tan\psi = s'/r_{cam}`, the thesis' Eq. 104
     with :math:`T_{cam} = F_s\,s'` (virtual work).
     """
-    d = _along(base_radius, offset) + s
-    return ops(s, s1).arctan2(s1 - offset, d)
+    along, across = pitch_tangent(s, s1, base_radius, offset)
+    return ops(s, s1).arctan2(along, across)
 
 
 def pitch_curvature(s, s1, s2, base_radius, offset=0.0):
