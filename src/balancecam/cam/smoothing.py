@@ -68,7 +68,6 @@ def smoothing_factor(harmonic, width, kind="box", period=TWO_PI):
         a = 0.5 * k * width
         series = 1.0 - a * a / 6.0 + a**4 / 120.0
         if o.name == "casadi":
-            import casadi as ca
             return ca.if_else(ca.fabs(a) < 1e-3, series, o.sin(a) / a)
         a = np.asarray(a, dtype=float)
         big = np.abs(a) >= 1e-3

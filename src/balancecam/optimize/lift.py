@@ -27,7 +27,7 @@ import dataclasses
 import numpy as np
 
 from .._backend import is_symbolic
-from ..cam import smoothing_factor
+from ..cam import PeriodicLift, PeriodicSpline, smoothing_factor
 
 
 @dataclasses.dataclass(frozen=True)
@@ -176,7 +176,6 @@ class ConstructionLift:
     node_values: np.ndarray
 
     def __call__(self, phi):
-        from ..cam import PeriodicLift, PeriodicSpline
         law = PeriodicLift(PeriodicSpline.uniform(len(self.node_values)), np.asarray(self.node_values, dtype=float))
         phi = np.asarray(phi, dtype=float)
         return tuple(np.asarray(v).reshape(phi.shape) for v in law(phi.ravel()))
