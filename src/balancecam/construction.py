@@ -303,7 +303,7 @@ def construction_residuals(lift_m, torque_cam_Nm, rate_N_per_m, preload_N, cam_s
     Returns
     -------
     list
-        :math:`(s_i - s_{i-1})(k s_{i-1} + P) - \Deltaarphi\,T_{cam,i}`, ``i = 1..N``:
+        :math:`(s_i - s_{i-1})(k s_{i-1} + P) - \Delta\varphi\,T_{cam,i}`, ``i = 1..N``:
         the spring's work over a step equals the cam torque's (the NLP's
         transcription of the recursion, free of its division).
     """
