@@ -9,7 +9,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from balancecam import drawing, export
+from balancecam import cam, drawing, export
 from balancecam.cli import main
 from balancecam.commands.export import load_design
 from test_export import write_design
@@ -75,7 +75,6 @@ def test_drawing_dimensions_match_the_cam(tmp_path):
     np.testing.assert_allclose((dims["keyway_width"], dims["keyway_depth"]), (5.0, 2.3), rtol=0, atol=1e-12)
     # the smallest convex radius of curvature by a circle through three neighbouring vertices
     # of a dense sample of the surface (independent of the curvature formula)
-    from balancecam import cam
     phi = np.linspace(0, 2 * np.pi, 20000, endpoint=False)
     s, s1 = lift(phi)[:2]
     x, y = cam.cam_surface(phi, s, s1, a["base_radius"], a["roller_radius"], a["offset"])
