@@ -42,7 +42,8 @@ import numpy as np
 from .. import constraints as cons
 from .. import spring as sp
 from ..mechanism import follower_effective_mass
-from ..cam import PeriodicSpline, construction_lift, construction_residuals
+from ..cam import PeriodicSpline
+from ..construction import construction_lift, construction_residuals
 from ..errors import UserError
 from .lift import LiftBasis
 
@@ -174,7 +175,7 @@ class NLPSettings:
     progress: bool                      # print IPOPT's iterations
     family: str                         # "nodes" | "construction" (design.lift.family)
     construction_step_deg: float        # crank step of the construction (Table 7)
-    torque_convention: str              # "thesis" | "energy" (cam.construction_lift)
+    torque_convention: str              # "thesis" | "energy" (construction.construction_lift)
 
 
 def spring_quantities(x, env: Envelope, nominal_d: float):
@@ -477,7 +478,7 @@ def _construction_lift(ctx: _Context, eng: EngineTorque, x: dict) -> LiftRows:
     :func:`balancecam.cam.smooth_moving_average`, exact at the thesis' 12
     values) and integrated against the spring (rate from Eq. 47 or the
     envelope's override, force ``preload_N`` at zero lift) by
-    :func:`balancecam.cam.construction_lift`; its linearly detrended points
+    :func:`balancecam.construction.construction_lift`; its linearly detrended points
     (the stated closure correction) are the variables ``construction_lift_m``,
     tied to that expression by one row each. The cam's lift on the grid is
 
