@@ -50,7 +50,7 @@ import numpy as np
 
 from . import spring as sp
 from ._backend import is_symbolic, ops
-from .cam import pitch_curvature
+from .cam import pitch_curvature, pitch_tangent
 from .elements import bearings, contact, gears, guides, hub, surge
 from .elements.bearings import Roller
 from .elements.contact import CamMaterial
@@ -189,9 +189,9 @@ def geometry_quantities(s, s_phi, s_phi2, *, base_radius_m, roller_radius_m, off
         ``pitch_radius_m`` r and ``pitch_radius_slope_m_per_rad`` r′ of a radial
         follower's pitch curve (offset followers: distance along the axis).
     """
-    lever = (base_radius_m * base_radius_m - offset_m * offset_m) ** 0.5 + s
+    along, lever = pitch_tangent(s, s_phi, base_radius_m, offset_m)
     kp = pitch_curvature(s, s_phi, s_phi2, base_radius_m, offset_m)
-    return {"s": s, "s_phi": s_phi, "s_phi2": s_phi2, "lever_m": lever, "tan_psi": (s_phi - offset_m) / lever,
+    return {"s": s, "s_phi": s_phi, "s_phi2": s_phi2, "lever_m": lever, "tan_psi": along / lever,
             "pitch_curvature_1_per_m": kp, "pitch_radius_m": lever, "pitch_radius_slope_m_per_rad": s_phi,
             "roller_radius_m": roller_radius_m, "offset_m": offset_m}
 
