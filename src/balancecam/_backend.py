@@ -13,14 +13,10 @@ from __future__ import annotations
 
 import types
 
+import casadi as ca
 import numpy as np
 
-try:  # casadi is a hard dependency, but keep import cheap to reason about
-    import casadi as ca
-except ImportError:  # pragma: no cover - casadi is in the dependencies
-    ca = None
-
-_CASADI_TYPES: tuple = () if ca is None else (ca.SX, ca.MX, ca.DM)
+_CASADI_TYPES: tuple = (ca.SX, ca.MX, ca.DM)
 
 _NUMPY = types.SimpleNamespace(
     name="numpy",
@@ -29,14 +25,12 @@ _NUMPY = types.SimpleNamespace(
     arccos=np.arccos, abs=np.abs, fmax=np.fmax, fmin=np.fmin, power=np.power,
 )
 
-_CASADI = None
-if ca is not None:
-    _CASADI = types.SimpleNamespace(
-        name="casadi",
-        sin=ca.sin, cos=ca.cos, tan=ca.tan, sqrt=ca.sqrt, exp=ca.exp, log=ca.log,
-        tanh=ca.tanh, arctan=ca.atan, arctan2=ca.atan2, arcsin=ca.asin,
-        arccos=ca.acos, abs=ca.fabs, fmax=ca.fmax, fmin=ca.fmin, power=ca.power,
-    )
+_CASADI = types.SimpleNamespace(
+    name="casadi",
+    sin=ca.sin, cos=ca.cos, tan=ca.tan, sqrt=ca.sqrt, exp=ca.exp, log=ca.log,
+    tanh=ca.tanh, arctan=ca.atan, arctan2=ca.atan2, arcsin=ca.asin,
+    arccos=ca.acos, abs=ca.fabs, fmax=ca.fmax, fmin=ca.fmin, power=ca.power,
+)
 
 
 def is_symbolic(*xs) -> bool:

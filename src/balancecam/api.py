@@ -27,6 +27,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .output import result_dir, write_json
+from .pipeline import discrete_design, solve_and_record, write_discrete_csv
+from .problem import load_problem
+from .record import phase_record, velocity_table, write_design
+from .report import design_verdict, write_report
+
 
 @dataclasses.dataclass(repr=False)
 class Design:
@@ -62,15 +68,11 @@ class Design:
     @property
     def verdict(self) -> str:
         """PASS / PASS WITH WARNINGS / FAIL, as the report states it."""
-        from .report import design_verdict
-
         return design_verdict(self.record)[1]
 
     @property
     def velocity(self) -> dict:
         """Crank angle [deg], torques [N m] and stock/balanced speed [rad/s] over one cycle, as NumPy arrays."""
-        from .record import velocity_table
-
         if self.outcome.evaluation is None:
             return {}
         return {k: np.asarray(v) for k, v in velocity_table(self.outcome.evaluation).items()}
@@ -78,7 +80,7 @@ class Design:
     def to_frame(self):
         """:attr:`velocity` as a pandas DataFrame (needs pandas, which balancecam does not require)."""
         try:
-            import pandas as pd
+            import pandas as pd  # lazy: optional, not a dependency
         except ImportError:
             raise ImportError("Design.to_frame needs pandas (pip install pandas); Design.velocity gives the "
                               "same columns as NumPy arrays") from None
@@ -113,11 +115,6 @@ class Design:
         pathlib.Path
             The folder written.
         """
-        from .pipeline import write_discrete_csv
-        from .output import result_dir, write_json
-        from .record import write_design
-        from .report import write_report
-
         out = Path(folder)
         with result_dir(out, force=force) as tmp:
             if self.status == "optimal":
@@ -150,10 +147,6 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     -------
     Design
     """
-    from .pipeline import discrete_design, solve_and_record
-    from .problem import load_problem
-    from .record import phase_record
-
     if isinstance(problem, (str, Path)):
         problem = load_problem(problem)
     outcome, record = solve_and_record(problem, progress=progress)
@@ -182,8 +175,6 @@ def buyable_spring(problem, design: Design, *, progress: bool = False, workers: 
         The chosen candidate, or the continuous design with the candidate
         table when none meets every constraint (``design.search.best is None``).
     """
-    from .pipeline import discrete_design
-
     outcome, record, search = discrete_design(problem, design.outcome, dict(design.record), progress=progress,
                                               workers=workers)
     solved = search.problem if search.best is not None and search.problem else problem

@@ -35,14 +35,22 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import tomllib
+from pathlib import Path
 
 import numpy as np
+from scipy.optimize import least_squares
 
-from .design import crank_added_inertia
+from .design import crank_added_inertia, evaluate
 from .dynamics import periodic_speed
+from .engine.model import run_engine
 from .errors import UserError
 from .instrument import Chain, measurement_chain
 from .mechanism import follower_forces
+from .optimize.config import ConstraintsConfig
+from .problem import load_problem
+from .seed import seed_design
+from .variability import VariabilitySpec, multi_cycle_speed, variability_statistics
 
 #: The bench numbers of the thesis (§4.5.1–4.5.2, Fig. 95 and 99) [rad/s].
 BENCH = {
@@ -171,9 +179,6 @@ def build_bench_model(problem, convention: str, cycle=None) -> BenchModel:
     convention : {"thesis", "energy"}
     cycle : EngineCycle, optional
     """
-    from .engine.model import run_engine
-    from .seed import seed_design
-
     m = problem.mechanism
     pr = problem.replace(mechanism=dataclasses.replace(
         m, seed=dataclasses.replace(m.seed, torque_convention=convention, preload_study_N=[])))
@@ -315,8 +320,6 @@ def fit_hypothesis(model: BenchModel, h: Hypothesis, chain: Chain, *, max_nfev: 
     optimum); a parameter at a bound or badly determined gets a large or
     undefined std, reported as NaN when JᵀJ is singular.
     """
-    from scipy.optimize import least_squares
-
     names = list(h.free)
     if names:
         lo = np.array([h.free[n][0] for n in names], float)
@@ -391,9 +394,6 @@ def phase_sensitivity(cycle, mech, *, crank_teeth: int, cam_teeth: int, fraction
     steady state of :func:`balancecam.design.evaluate` with the cam's
     mounting phase shifted by the error.
     """
-    from .design import evaluate
-    from .optimize.config import ConstraintsConfig
-
     if crank_teeth <= 0 or cam_teeth <= 0:
         raise UserError(f"phase sensitivity: tooth counts must be positive, got {crank_teeth}/{cam_teeth}")
     g = cam_teeth / crank_teeth
@@ -461,12 +461,6 @@ def load_bench_config(path):
         (VariabilitySpec), ``hypotheses`` (list of Hypothesis), ``optimal``
         (dict or None), ``phase`` (dict), ``name``.
     """
-    import tomllib
-    from pathlib import Path
-
-    from .problem import load_problem
-    from .variability import VariabilitySpec
-
     path = Path(path)
     if not path.is_file():
         raise UserError(f"bench: no such file {path}")
@@ -538,8 +532,6 @@ def variability_extras(model: BenchModel, p: BenchParams, chain: Chain, spec, dr
         Per state: :func:`balancecam.variability.variability_statistics`, and
         ``draws`` (achieved COV of IMEP, sigmas).
     """
-    from .variability import multi_cycle_speed, variability_statistics
-
     cyc, mech = model.cycle, model.mechanism
     th = cyc.theta_rad
     inertia = cyc.inertia_kg_m2 + crank_added_inertia(mech)

@@ -20,7 +20,7 @@ import os
 import pkgutil
 import sys
 
-from . import __version__, output
+from . import __version__, commands, output
 from .errors import UserError
 
 
@@ -43,8 +43,6 @@ def finite_float(text: str) -> float:
 
 
 def _command_modules():
-    from . import commands
-
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
         if not info.name.startswith("_"):
             yield importlib.import_module(f"{commands.__name__}.{info.name}")

@@ -46,6 +46,7 @@ import dataclasses
 import math
 from typing import Callable
 
+import casadi as ca
 import numpy as np
 
 from . import spring as sp
@@ -56,6 +57,7 @@ from .elements.bearings import Roller
 from .elements.contact import CamMaterial
 from .elements.gears import GearMaterial
 from .elements.guides import BushingMaterial
+from .errors import UserError
 from .mechanism import mechanism_torque
 
 # Rolling-bearing steel of the roller's outer ring (100Cr6): SKF General Catalogue
@@ -145,7 +147,6 @@ class Hardware:
 
 def hardware_from_config(mech_cfg, gear_ratio: float, *, plate_thickness_m: float | None = None) -> Hardware:
     """:class:`Hardware` from a ``[mechanism]`` section; the gear teeth must give ``gear_ratio``."""
-    from .errors import UserError
     c, f, gcfg = mech_cfg.cam, mech_cfg.follower, mech_cfg.gears
     if abs(gcfg.cam_teeth / gcfg.crank_teeth - gear_ratio) > 1e-9:
         raise UserError(f"mechanism.gears.cam_teeth: {gcfg.cam_teeth} / crank_teeth {gcfg.crank_teeth} = "
@@ -501,7 +502,6 @@ def _abs_le_one(x):
 
 
 def _cat(*rows):
-    import casadi as ca
     if any(is_symbolic(r) for r in rows):
         return ca.vertcat(*rows)
     return np.concatenate([np.atleast_1d(r) for r in rows])

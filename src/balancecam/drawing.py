@@ -46,6 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, cam
+from .elements.contact import CAM_MATERIALS
 from .errors import ExportCheckError, UserError
 
 #: ISO 216 A sheets, landscape (width, height) [mm].
@@ -154,8 +155,6 @@ def cam_features(lift, base_radius, roller_radius, offset=0.0, n=7200):
 
 def plate_description(material_key):
     """``(name, hardness)`` of a plate material key of :data:`balancecam.elements.contact.CAM_MATERIALS`."""
-    from .elements.contact import CAM_MATERIALS
-
     m = CAM_MATERIALS.get(str(material_key)) if material_key else None
     if m is None:
         return (str(material_key) if material_key else "to be specified"), "to be specified"
@@ -202,12 +201,12 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
         ``files`` written, ``sheet``, ``scale`` (denominator) and the
         dimensioned values [mm].
     """
-    import matplotlib
+    import matplotlib  # lazy: heavy, only plotting needs it
 
     matplotlib.use("Agg")
-    from matplotlib.backends.backend_pdf import PdfPages
-    from matplotlib.figure import Figure
-    from matplotlib.patches import FancyArrowPatch, Rectangle
+    from matplotlib.backends.backend_pdf import PdfPages  # lazy: heavy, only plotting needs it
+    from matplotlib.figure import Figure  # lazy: heavy, only plotting needs it
+    from matplotlib.patches import FancyArrowPatch, Rectangle  # lazy: heavy, only plotting needs it
 
     out = Path(out_dir)
     feat = cam_features(lift, base_radius, roller_radius, offset)

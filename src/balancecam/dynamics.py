@@ -23,6 +23,7 @@ import dataclasses
 from typing import Callable
 
 import numpy as np
+from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 TorqueFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
@@ -287,8 +288,6 @@ def time_domain_speed(theta_rad, torque: TorqueFn, inertia_kg_m2: float, load: C
     omega_last : ndarray
         Speed on ``theta_rad`` during the last cycle [rad/s].
     """
-    from scipy.integrate import solve_ivp
-
     theta = np.asarray(theta_rad, dtype=float)
     period = (theta[1] - theta[0]) * theta.size
     grid = np.append(theta, period)

@@ -24,12 +24,14 @@ from pathlib import Path
 import numpy as np
 
 from . import spring as sp
+from ._plotting import pyplot
 from .cam import PeriodicLift
 from .design import evaluate, mechanism_from_problem
 from .engine.model import run_engine
 from .errors import UserError
 from .optimize.config import ConstraintsConfig
 from .optimize.lift import ConstructionLift, NodeLift
+from .optimize.solve import operating_points, phase_errors
 from .output import read_csv
 from .record import read_design_json
 
@@ -207,8 +209,6 @@ def evaluate_designs(problem, folders, *, speeds_rpm=None, labels=None) -> Desig
         the smallest contact force at the top sweep speed, and whether every
         constraint held everywhere.
     """
-    from .optimize.solve import operating_points, phase_errors
-
     step = _step_deg(problem)
     points = operating_points(problem, step)
     g = points[0][2].gear_ratio
@@ -268,10 +268,7 @@ def _summary(label, folder, record, mech, rows, speeds) -> dict:
 
 def plot_residual_vs_speed(path, result: DesignEvaluation, limit_ratio: float | None = 0.25) -> None:
     """Residual speed std against speed for every design (nominal phase as line, phase spread as band), stock too."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     rows = [r for r in result.rows if r["source"] == "sweep"]
     if not rows:

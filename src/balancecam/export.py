@@ -22,14 +22,19 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
+import xml.etree.ElementTree as ET
 import xml.sax.saxutils as saxutils
 from pathlib import Path
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
-from . import cam
+from . import cam, spring as sp
+from ._plotting import pyplot
+from .drawing import write_workshop_drawing
 from .errors import ExportCheckError, UserError
-from .output import write_csv
+from .output import read_csv, write_csv
 
 # DIN 6885-1 (parallel keys, normal form): shaft diameter range [mm] ->
 # key width b [mm], hub keyway depth t2 [mm] (measured from the bore surface).
@@ -163,7 +168,6 @@ def lift_from_table(cam_angle_deg, lift_m, endpoint_tol_m=1e-6):
     n_points = int(a.size)
     if n_points > MAX_LIFT_KNOTS:
         # O(n): a periodic cubic spline through every row (banded solve), sampled on a uniform grid
-        from scipy.interpolate import CubicSpline
 
         ring = CubicSpline(np.append(a, a[0] + 360.0), np.append(s, s[0]), bc_type="periodic")
         a = a[0] + np.arange(MAX_LIFT_KNOTS) * (360.0 / MAX_LIFT_KNOTS)
@@ -418,8 +422,8 @@ def write_dxf(drawing, path):
     closed LWPOLYLINE with the keyway), ``MARK`` (engraving lines), ``TEXT``
     (labels, not to be cut). Raises ``RuntimeError`` if ezdxf's audit finds errors.
     """
-    import ezdxf
-    from ezdxf import units
+    import ezdxf  # lazy: heavy, only the DXF export needs it
+    from ezdxf import units  # lazy: as above
 
     doc = ezdxf.new("R2010", setup=False)
     doc.units = units.MM
@@ -552,7 +556,7 @@ def profile_table(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0, 
 
 def verify_dxf(path, drawing):
     """Re-read ``path`` with ezdxf, audit it and compare the cut outline with ``drawing``."""
-    import ezdxf
+    import ezdxf  # lazy: heavy, only the DXF export needs it
 
     try:
         doc = ezdxf.readfile(path)
@@ -572,9 +576,6 @@ def verify_dxf(path, drawing):
 
 def verify_svg(path):
     """Parse ``path`` as XML: an ``svg`` root with at least one path and finite numbers only."""
-    import re
-    import xml.etree.ElementTree as ET
-
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
@@ -592,8 +593,6 @@ def verify_svg(path):
 
 def verify_csv(path, columns):
     """Re-read ``path`` with :func:`balancecam.output.read_csv` (finite numbers, the columns written)."""
-    from .output import read_csv
-
     got = read_csv(path, required=tuple(columns))
     if len(got) != len(columns):
         raise ExportCheckError(f"{Path(path).name}: columns read back differ from those written")
@@ -612,8 +611,6 @@ _STANDARD_GRADE = __import__("re").compile(r"^(EN|DIN|ASTM|JIS|ISO|SAE|BS)\s?[A-
 
 def check_spring(spring, d, dm, na, l0):
     """Refuse a spring the spring model does not accept (d >= D, unknown material or ends, L0 <= solid)."""
-    from . import spring as sp
-
     if not d < dm:
         raise UserError(f"spring: wire_diameter_m {d:g} must be below mean_diameter_m {dm:g} (inner diameter "
                         f"D - d = {(dm - d) * 1e3:.3f} mm)")
@@ -713,11 +710,8 @@ def spring_order_text(spring):
 
 def write_cam_png(path, lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0, drawing=None):
     """Cam drawing coloured by |pressure angle| (matplotlib, Agg) [PNG]."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.collections import LineCollection
+    plt = pyplot()
+    from matplotlib.collections import LineCollection  # lazy: heavy, only plotting needs it
 
     phi = np.linspace(0.0, 2.0 * math.pi, 1441)
     s, s1 = lift(phi)[:2]
@@ -832,8 +826,6 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
             verify_svg(out / "cam.svg")
             files.append("cam.svg")
         if "pdf" in formats:
-            from .drawing import write_workshop_drawing
-
             plate = plate or {}
             sheet = write_workshop_drawing(out, drw, lift, base_radius, roller_radius, offset, gear_ratio,
                                            part=title.replace("balancecam ", "balancing cam plate ", 1),

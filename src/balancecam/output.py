@@ -45,6 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import __version__
 from .errors import UserError
 
 MANIFEST = ".balancecam.json"
@@ -239,8 +240,6 @@ def _os_error(exc: OSError, out) -> OutputError:
 
 
 def _write_manifest(tmp: Path, out: Path) -> None:
-    from . import __version__
-
     files = sorted(str(p.relative_to(tmp)) for p in tmp.rglob("*") if p.is_file())
     manifest = {"balancecam": __version__, "command": _CONTEXT["command"], "argv": _CONTEXT["argv"],
                 "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),

@@ -19,15 +19,15 @@ import tomllib
 from pathlib import Path
 
 from . import schema
+from .engine.config import EngineConfig
 from .errors import ProblemError, UserError, warn
+from .mechanism_config import MechanismConfig
+from .optimize.config import DesignConfig, VariablesConfig
 from .schema import from_table, markdown_reference, param
+
 
 def _sections():
     """Section name → (dataclass, required). Imported lazily to keep problem.py cycle-free."""
-    from .engine.config import EngineConfig
-    from .mechanism_config import MechanismConfig
-    from .optimize.config import DesignConfig
-
     return {"engine": (EngineConfig, True), "mechanism": (MechanismConfig, False), "design": (DesignConfig, False)}
 
 
@@ -130,7 +130,6 @@ def has_design_variables(problem: Problem) -> bool:
     """
     if problem.design is None:
         return False
-    from .optimize.config import VariablesConfig
     return problem.design.variables != VariablesConfig()
 
 

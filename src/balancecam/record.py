@@ -13,8 +13,10 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from ._plotting import pyplot
+from .bench import phase_sensitivity
 from .errors import UserError
-from .export import export_cam
+from .export import export_cam, write_cam_png
 from .output import write_csv, write_json
 
 VELOCITY_COLUMNS = ("crank_angle_deg", "engine_torque_Nm", "mechanism_torque_Nm", "omega_stock_rad_s",
@@ -91,8 +93,6 @@ def phase_record(cycle, mech) -> dict:
 
     See :func:`balancecam.bench.phase_sensitivity` (three periodic steady states).
     """
-    from .bench import phase_sensitivity
-
     hw = mech.hardware
     return phase_sensitivity(cycle, mech, crank_teeth=hw.crank_teeth, cam_teeth=hw.cam_teeth)
 
@@ -139,12 +139,7 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
 
 def plot_design(out: Path, problem, mech, ev, drawing=None) -> list[str]:
     """PNG plots: cam coloured by pressure angle (with bore, keyway and marks of ``drawing``), speed, torques."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from .export import write_cam_png
+    plt = pyplot()
 
     files = []
     try:

@@ -17,9 +17,14 @@ import base64
 import html as _html
 import json
 import math
+import re
 from pathlib import Path
 
-from .errors import UserError
+import numpy as np
+
+from ._plotting import pyplot
+from .errors import ProblemError, UserError
+from .problem import load_problem
 
 # (key, label, scale, unit) for the spring table; scale turns SI into the shown unit
 SPRING_ROWS = (
@@ -164,11 +169,7 @@ def spring_range_plot(spring: dict, path: Path) -> bool:
     need = ("rate_N_per_m", "preload_N", "min_force_N", "max_force_N", "free_length_m", "solid_length_m")
     if any(spring.get(k) is None for k in need):
         return False
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
+    plt = pyplot()
 
     k = float(spring["rate_N_per_m"])
     solid = k * (float(spring["free_length_m"]) - float(spring["solid_length_m"]))
@@ -431,8 +432,6 @@ def _problem_info(record: dict) -> dict:
     path = record.get("problem_file")
     if not path or not Path(path).is_file():
         return {}
-    from .errors import ProblemError
-    from .problem import load_problem
 
     try:
         p = load_problem(path)
@@ -479,8 +478,6 @@ def render_markdown(blocks) -> str:
 
 def _inline(s: str) -> str:
     """Escape, then the two Markdown inline forms used here: **bold** and `code`."""
-    import re
-
     t = _html.escape(str(s))
     t = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", t)
     return re.sub(r"`(.+?)`", r"<code>\1</code>", t)

@@ -39,6 +39,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from .errors import UserError
 
@@ -141,8 +142,6 @@ def tabulated_speed(theta_deg, omega_rad_s, cycle_deg=720.0):
     callable
         ``f(theta_deg) -> omega_rad_s``, periodic cubic spline through the table.
     """
-    from scipy.interpolate import CubicSpline
-
     th = np.asarray(theta_deg, dtype=float)
     w = np.asarray(omega_rad_s, dtype=float)
     spl = CubicSpline(np.append(th, th[0] + cycle_deg), np.append(w, w[0]), bc_type="periodic")

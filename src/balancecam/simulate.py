@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._plotting import pyplot
 from .dynamics import SpeedSolution, cumulative_work, periodic_speed, speed_metrics, stall_angle, torque_metrics
 from .engine.model import EngineCycle, run_engine
 from .output import result_dir, write_csv, write_json
@@ -172,9 +173,7 @@ def engine_columns(result: SimulationResult) -> dict:
 
 
 def _plots(result: SimulationResult, folder: Path) -> list[str]:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     e, th, written = result.engine, result.engine.theta_deg, []
     if np.all(np.isfinite(e.pressure_Pa)):
@@ -216,9 +215,7 @@ def _speed_line(ax, result, color=None, label=None):
 
 
 def _study_outputs(results, folder: Path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     cols = {"crank_angle_deg": results[0].crank_angle_deg}
     for r in results:

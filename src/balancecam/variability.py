@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from .dynamics import cumulative_work
+from .engine.model import run_engine
 from .errors import UserError
 from .instrument import measurement_chain
 
@@ -115,8 +116,6 @@ def cycle_torques(engine, z, spec: VariabilitySpec, scale: float, base_dir=None)
         ``torque(ω) = T0 + T1 ω + T2 ω²`` per cycle [N m, N m s, N m s²].
     imep : ndarray, shape (n,) [Pa]
     """
-    from .engine.model import run_engine
-
     rows, imep = [], []
     for zi in z:
         cyc = run_engine(_engine_with(engine, zi, spec, scale), base_dir=base_dir)

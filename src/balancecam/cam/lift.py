@@ -12,17 +12,12 @@ from __future__ import annotations
 
 import dataclasses
 
+import casadi as ca
 import numpy as np
 
 from .._backend import is_symbolic
 from ..errors import UserError
 from .geometry import TWO_PI
-
-try:
-    import casadi as ca
-except ImportError:  # pragma: no cover - casadi is a dependency
-    ca = None
-
 
 # ---------------------------------------------------------------------------
 # linear algebra helper valid for numpy and casadi

@@ -15,18 +15,13 @@ from __future__ import annotations
 
 import math
 
+import casadi as ca
 import numpy as np
 
-from .._backend import ops, is_symbolic
+from .._backend import is_symbolic, ops
 from ..errors import UserError
 from .geometry import TWO_PI
 from .lift import _matvec
-
-try:
-    import casadi as ca
-except ImportError:  # pragma: no cover - casadi is a dependency
-    ca = None
-
 
 # ---------------------------------------------------------------------------
 # periodic smoothing

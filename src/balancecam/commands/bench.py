@@ -8,7 +8,15 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
+from .. import bench as B
+from .._plotting import pyplot
+from ..bench import BENCH, STATES
+from ..engine.model import run_engine
+from ..evaluate_designs import mechanism_from_design
 from ..output import result_dir, write_json
+from ..variability import draw_cycles
 
 
 def _shown(path) -> str:
@@ -39,11 +47,6 @@ def _say(msg):
 
 
 def run(args) -> int:
-    from .. import bench as B
-    from ..engine.model import run_engine
-    from ..evaluate_designs import mechanism_from_design
-    from ..variability import draw_cycles
-
     t0 = time.time()
     cfg = B.load_bench_config(args.study)
     problem, chain, spec = cfg["problem"], cfg["chain"], cfg["variability"]
@@ -112,8 +115,6 @@ def run(args) -> int:
 
 
 def _table(results):
-    from ..bench import BENCH, STATES
-
     rows = []
     for r in results:
         row = {"hypothesis": r["name"], "convention": r["convention"]}
@@ -137,8 +138,6 @@ def _table(results):
 
 
 def _markdown(cfg, results, done, adopted, phase, optimal):
-    from ..bench import BENCH, STATES
-
     L = [f"# Bench reproduction: {cfg['name']}", "", cfg["description"], "",
          "Eight bench numbers (speed std / amplitude [rad/s]) through the measurement chain; "
          "residuals relative. Fitted values ± 1σ from the least-squares Jacobian.", "",
@@ -195,12 +194,7 @@ def _markdown(cfg, results, done, adopted, phase, optimal):
 
 
 def _plots(out, models, results):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    from .. import bench as B
+    plt = pyplot()
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     x = np.arange(4)

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import cam, export
+from ..elements.contact import CAM_MATERIALS
 from ..errors import UserError
 from ..output import check_out, result_dir, write_csv, write_json
 
@@ -43,8 +44,6 @@ LIFT_HEADERS = {"lift_mm": 1e-3, "lift_m": 1.0}
 
 
 def register(subparsers):
-    from ..elements.contact import CAM_MATERIALS
-
     p = subparsers.add_parser("cam", help=HELP, description=DESCRIPTION,
                               formatter_class=__import__("argparse").RawDescriptionHelpFormatter)
     p.add_argument("lift_csv", metavar="LIFT.csv", help="lift table (see description)")

@@ -5,7 +5,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..engine.model import run_engine
 from ..output import result_dir, write_csv
+from ..problem import load_problem
+from ..record import design_record, phase_record, write_design
+from ..report import write_report
+from ..seed import construction_record, seed_design
 
 
 def register(subparsers):
@@ -22,12 +27,6 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from ..problem import load_problem
-    from ..record import design_record, phase_record, write_design
-    from ..report import write_report
-    from ..engine.model import run_engine
-    from ..seed import construction_record, seed_design
-
     problem = load_problem(args.problem)
     print(f"design-seed {problem.name}: running the engine and the thesis construction ...", file=sys.stderr)
     cycle = run_engine(problem.engine, base_dir=problem.base_dir)

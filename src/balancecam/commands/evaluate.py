@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import csv
 import sys
 from pathlib import Path
 
+import numpy as np
+
+from ..evaluate_designs import COLUMNS, evaluate_designs, parse_speeds, plot_residual_vs_speed
 from ..output import result_dir, write_json
+from ..problem import load_problem
 
 
 def register(subparsers):
@@ -28,8 +33,6 @@ def register(subparsers):
 
 def default_speeds(problem):
     """The scenarios' speed range in 100 rpm steps (or the engine's speed alone) [rpm]."""
-    import numpy as np
-
     sc = problem.design.scenarios if problem.design is not None else ()
     speeds = [s.speed_rpm for s in sc] or [problem.engine.speed_rpm]
     lo, hi = min(speeds), max(speeds)
@@ -38,8 +41,6 @@ def default_speeds(problem):
 
 
 def write_rows_csv(path, rows, columns):
-    import csv
-
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(columns)
@@ -49,9 +50,6 @@ def write_rows_csv(path, rows, columns):
 
 
 def run(args) -> int:
-    from ..evaluate_designs import COLUMNS, evaluate_designs, parse_speeds, plot_residual_vs_speed
-    from ..problem import load_problem
-
     problem = load_problem(args.problem)
     speeds = parse_speeds(args.speeds) if args.speeds else default_speeds(problem)
     folders = [args.design] + list(args.compare)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import measured
+from .._plotting import pyplot
 from ..errors import UserError
 from ..output import result_dir, write_csv, write_json
 
@@ -125,10 +126,7 @@ def write_results(result: measured.MeasureResult, folder, plots=True):
 
 def plot_results(result: measured.MeasureResult, folder):
     """Plots in the style of thesis Fig. 65/71 (runs), 72/74 (mean), 75 (torque), 76 (both)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     folder = Path(folder)
     th = result.theta_deg

@@ -9,7 +9,13 @@ from pathlib import Path
 
 import numpy as np
 
+from .._plotting import pyplot
 from ..errors import UserError
+from ..optimize.pareto import sweep
+from ..optimize.pareto_report import compare_with_front, find_compare_problem, thesis_point
+from ..output import result_dir, write_json
+from ..problem import load_problem
+from ..report import write_report
 
 DESCRIPTION = """\
 ε-constraint sweep: solve the unconstrained design (the smoothest the problem
@@ -88,10 +94,7 @@ def write_pareto_csv(path: Path, rows: list[dict], objective_column: str) -> Non
 
 def plot_front(path: Path, result, thesis: dict | None, title: str) -> None:
     """pareto.png: front (line), knee (star), dominated (open), failed (x), thesis design (diamond)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     obj = result.objective
     col = obj.column
@@ -138,9 +141,6 @@ def plot_front(path: Path, result, thesis: dict | None, title: str) -> None:
 
 def resolve_compare(problem, problem_path: Path, compare: str | None):
     """The problem holding the thesis design (see ``--compare``), or None for 'none'."""
-    from ..optimize.pareto_report import find_compare_problem
-    from ..problem import load_problem
-
     if compare is not None:
         return None if compare.lower() == "none" else load_problem(compare)
     return find_compare_problem(problem_path) or problem
@@ -165,12 +165,6 @@ def summary(result, thesis: dict | None, position: dict | None, problem, compare
 
 
 def run(args) -> int:
-    from ..optimize.pareto import sweep
-    from ..optimize.pareto_report import compare_with_front, thesis_point
-    from ..output import result_dir, write_json
-    from ..problem import load_problem
-    from ..report import write_report
-
     problem = load_problem(args.problem)
     if problem.mechanism is None or problem.design is None:
         raise UserError("pareto needs [mechanism] and [design] sections in the problem file")

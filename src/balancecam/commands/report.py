@@ -6,6 +6,7 @@ from pathlib import Path
 
 from ..errors import UserError
 from ..record import read_design_json
+from ..report import write_report
 
 
 def register(subparsers):
@@ -23,8 +24,6 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from ..report import write_report
-
     folder = Path(args.design_dir)
     if not folder.is_dir():
         raise UserError(f"{folder}: no such folder")

@@ -6,6 +6,8 @@ import sys
 from pathlib import Path
 
 from ..errors import UserError
+from ..problem import load_problem
+from ..simulate import flywheel_study, simulate, write_simulation
 
 
 def register(subparsers):
@@ -23,9 +25,6 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from ..problem import load_problem
-    from ..simulate import flywheel_study, simulate, write_simulation
-
     if args.flywheel_scale is not None and not 0.0 <= args.flywheel_scale <= 1000.0:
         raise UserError(f"--flywheel-scale: must be from 0 to 1000, got {args.flywheel_scale:g}")
     problem = load_problem(args.problem)

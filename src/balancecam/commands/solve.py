@@ -5,6 +5,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..api import solve
+from ..problem import load_problem
 from ..report import conflict_rows
 
 
@@ -25,9 +27,6 @@ def register(subparsers):
 
 
 def run(args) -> int:
-    from ..api import solve
-    from ..problem import load_problem
-
     problem = load_problem(args.problem)
     out = Path(args.out) if args.out else Path("results") / problem.name
     design = solve(problem, discrete=False if args.continuous else None, progress=not args.quiet)

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 
 import numpy as np
 
@@ -120,9 +121,7 @@ def convex_bound(theta_rad, engine_torque_Nm, inertia_kg_m2, omega_max_rad_s, *,
     friction_budget_J : float
         Largest friction loss per cycle [J] (inf = free).
     """
-    import time
-
-    import cvxpy as cp
+    import cvxpy as cp  # lazy: about a second to import; only the bound needs it
 
     t0 = time.perf_counter()
     th = np.asarray(theta_rad, dtype=float)

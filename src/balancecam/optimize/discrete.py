@@ -31,6 +31,7 @@ import numpy as np
 
 from ..errors import UserError
 from ..problem import problem_from_payload, problem_payload
+from .solve import design_variables, neighbour_start, solve_problem
 
 #: Nominal metric spring-wire diameters [m] (a common supplier series; check against the supplier's list before ordering).
 WIRE_SIZES_M = tuple(v * 1e-3 for v in (
@@ -112,8 +113,6 @@ def merit(scenarios: list[dict], objective: str) -> float:
 
 def candidates(problem, outcome) -> list[tuple[float, float]]:
     """The (wire diameter [m], active coils) pairs around a continuous outcome, inside the variables' bounds."""
-    from .solve import design_variables
-
     cfg = problem.design.discrete
     var = design_variables(problem)
     d = float(outcome.nlp.x["wire_diameter_m"][0])
@@ -149,8 +148,6 @@ def solve_candidate(payload, wire_diameter_m: float, active_coils: float, init: 
     dict
         ``outcome`` (SolveOutcome), ``retried``, ``seconds``.
     """
-    from .solve import solve_problem
-
     problem = problem_from_payload(payload) if isinstance(payload, dict) else payload
     p = fixed_problem(problem, wire_diameter_m, active_coils)
     t0 = time.perf_counter()
@@ -244,7 +241,6 @@ def discrete_search(problem, outcome, *, workers: int = 1, progress: bool = True
             "objective": float(outcome.nlp.objective), "merit_rad_s": cont_merit, "merit": objective,
             "feasible": all(s["all_constraints_satisfied"] for s in outcome.scenarios)}
     pairs = candidates(problem, outcome)
-    from .solve import neighbour_start
     init = neighbour_start(outcome)
     log = (lambda msg: print(msg, file=sys.stderr, flush=True)) if progress else (lambda msg: None)
     log(f"[{problem.name}] discrete search: {len(pairs)} buyable springs around d {1e3 * cont['wire_diameter_m']:.3f} mm, "

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import casadi as ca
 import numpy as np
 
 from .._backend import is_symbolic
@@ -97,7 +98,6 @@ class LiftBasis:
         """
         F = self.analysis
         if is_symbolic(node_values, window_cam_rad):
-            import casadi as ca
             coef = ca.mtimes(ca.DM(F), node_values)
             H = self.kernel(window_cam_rad)
             if not is_symbolic(H):

@@ -32,19 +32,22 @@ problem is infeasible (:func:`solve`).
 
 from __future__ import annotations
 
+import collections
 import dataclasses
+import hashlib
 import math
+import pickle
+import sys
 import time
 
 import casadi as ca
 import numpy as np
 
-from .. import constraints as cons
-from .. import spring as sp
-from ..mechanism import follower_effective_mass
+from .. import constraints as cons, spring as sp
 from ..cam import PeriodicSpline
 from ..construction import construction_lift, construction_residuals
 from ..errors import UserError
+from ..mechanism import follower_effective_mass
 from .lift import LiftBasis
 
 SPRING_VARIABLES = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m", "preload_N")
@@ -923,7 +926,6 @@ class _Progress(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, arg):
-        import sys
         if self.enabled and self.it % self.every == 0:
             print(f"  [{self.label}] iteration {self.it:4d}  objective {float(arg[1]):.6g}", file=sys.stderr, flush=True)
         self.it += 1
@@ -1015,9 +1017,6 @@ def structure_key(scenarios, env: Envelope, variables: dict, settings: NLPSettin
     and the strength band its nominal wire diameter picks — is in the key, so
     two builds with one key are the same expressions.
     """
-    import hashlib
-    import pickle
-
     if isinstance(scenarios, EngineTorque):
         scenarios = [Scenario(scenarios)]
     mat = sp.get_material(env.material)
@@ -1157,7 +1156,6 @@ class SolverCache:
     """The prepared NLPs of this process, by :func:`structure_key` (least recently used dropped first)."""
 
     def __init__(self, size: int = 4):
-        import collections
         self.size, self.items = size, collections.OrderedDict()
         self.hits = self.misses = 0
 

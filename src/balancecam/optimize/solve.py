@@ -9,7 +9,9 @@ returns a :class:`SolveOutcome` holding the bound, the NLP result, the built
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
+import pickle
 import sys
 
 import numpy as np
@@ -19,12 +21,13 @@ from ..constraints import BY_NAME, hardware_from_config
 from ..design import Mechanism, evaluate, gear_inertia, mechanism_from_problem
 from ..dynamics import periodic_speed
 from ..engine.model import run_engine
-from ..mechanism import follower_effective_mass, guide_friction_factor
 from ..errors import UserError
+from ..mechanism import follower_effective_mass, guide_friction_factor
 from .bound import BoundResult, convex_bound, spring_energy_capacity
 from .config import VARIABLES, DesignConfig
-from .lift import ConstructionLift, NodeLift, fit_nodes
-from .nlp import EngineTorque, Envelope, NLPResult, NLPSettings, Scenario, Variable, _band, full_coefficients, solve as nlp_solve
+from .lift import ConstructionLift, LiftBasis, NodeLift, fit_nodes
+from .nlp import (SCALAR_VARIABLES, SOLVERS, EngineTorque, Envelope, NLPResult, NLPSettings, Scenario, Variable, _band,
+                  full_coefficients, solve as nlp_solve)
 
 
 @dataclasses.dataclass(repr=False)
@@ -152,9 +155,6 @@ def bound_for(engine: EngineTorque, env: Envelope, variables: dict, settings: NL
     Kept per process by its inputs: the discrete candidates hold ``d`` and
     ``Na`` inside the same box, so their bound is the continuous problem's.
     """
-    import hashlib
-    import pickle
-
     box = {name: (v.lower, v.upper) for name, v in sorted(variables.items())}  # the bound reads the box only
     key = hashlib.sha1(pickle.dumps((engine, env, box, settings.lift_lower_m, settings.lift_upper_m, omega_max),
                                     protocol=4)).hexdigest()
@@ -215,8 +215,6 @@ def neighbour_start(outcome) -> dict:
     deviation) for any NLP, and under ``nlp_start`` the neighbour's primal–dual
     solution, which an NLP of the same structure starts from instead.
     """
-    from .nlp import SCALAR_VARIABLES
-
     x = outcome.nlp.x
     init = {name: float(x[name][0]) for name in SCALAR_VARIABLES}
     init["lift_nodes"] = np.asarray(outcome.mechanism.lift.node_values, dtype=float)
@@ -341,8 +339,6 @@ def prepare(problem, overrides: dict | None = None) -> None:
     A sweep's idle worker does this while the anchor is solved elsewhere, so
     its first ε level is an IPOPT call.
     """
-    from .nlp import SOLVERS
-
     inp = nlp_inputs(problem, overrides)
     SOLVERS.get(inp.scenarios, inp.env_nlp, inp.variables, inp.settings, None, problem.design.robust.objective,
                 tuple(sorted(inp.parameters)))
@@ -519,5 +515,4 @@ def stock_thickness(problem, thickness_m: float) -> float:
 
 
 def _analysis(nodes: int) -> np.ndarray:
-    from .lift import LiftBasis
     return LiftBasis(nodes, np.zeros(1)).analysis
