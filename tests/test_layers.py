@@ -93,7 +93,8 @@ def test_the_graph_is_read():
     assert "balancecam.optimize.nlp" in edges["balancecam.optimize.solve"]
     assert "balancecam.engine.config" in edges["balancecam.engine.model"]
     assert "balancecam.pipeline" in edges["balancecam.optimize.pareto"]
-    assert "balancecam.optimize.pareto" in edges["balancecam.commands.pareto"]   # a lazy import counts
+    assert "balancecam.optimize.pareto" in edges["balancecam.commands.pareto"]
+    assert "balancecam._plotting" in edges["balancecam.record"]
 
 
 def test_no_import_cycle():
@@ -117,3 +118,36 @@ def test_only_the_cli_imports_the_cli():
     users = {m: sorted(t for t in edges[m] if t.startswith(CLI_PREFIXES))
              for m in edges if not m.startswith(CLI_PREFIXES)}
     assert {m: t for m, t in users.items() if t} == {}
+
+
+#: The dependencies that may be imported inside a function (heavy, needed by few commands).
+LAZY_ALLOWED = ("matplotlib", "ezdxf", "cvxpy", "dask", "pandas")
+
+
+def _function_imports():
+    """(file, line, top-level module, commented) of every import inside a function of the package."""
+    out = []
+    for f in PACKAGE.rglob("*.py"):
+        src = f.read_text()
+        lines = src.splitlines()
+        for node in ast.walk(ast.parse(src)):
+            if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                continue
+            for sub in ast.walk(node):
+                if isinstance(sub, ast.ImportFrom):
+                    top = (sub.module or "").split(".")[0] if not sub.level else "balancecam"
+                elif isinstance(sub, ast.Import):
+                    top = sub.names[0].name.split(".")[0]
+                else:
+                    continue
+                out.append((f.name, sub.lineno, top, "# lazy" in lines[sub.lineno - 1]))
+    return out
+
+
+def test_imports_are_at_module_level_except_heavy_commented_ones():
+    # Issue 15: imports inside functions hide the dependency graph; only heavy
+    # dependencies that few commands need may wait, each saying so with "# lazy".
+    found = _function_imports()
+    assert any(top == "matplotlib" for _, _, top, _ in found)   # the walker sees them
+    bad = [(f, n, top) for f, n, top, commented in found if top not in LAZY_ALLOWED or not commented]
+    assert bad == []
