@@ -1,0 +1,56 @@
+"""What the NLP is handed: the Envelope from the problem, its limit overrides, a measured spring rate."""
+
+import dataclasses
+import re
+import tomllib
+
+import pytest
+
+from _coarse import VERY_COARSE, coarse_optimal_text
+from balancecam import spring as sp
+from balancecam.optimize.nlp import Envelope
+from balancecam.optimize.solve import envelope, solve_problem, with_overrides
+from balancecam.problem import problem_from_dict
+
+#: A measured rate far from Eq. 47's at the solved geometry (the thesis measured 24.2 kN/m on its
+#: spring, §4.3.1); the optimum's Eq. 47 rate is about 55 kN/m.
+MEASURED_RATE = 30000.0
+
+
+def _problem(text, name="coarse_inputs"):
+    return problem_from_dict(tomllib.loads(text), name=name)
+
+
+def test_a_measured_rate_replaces_eq47_in_the_nlp_and_the_check():
+    # mechanism.spring.rate_N_per_m > 0 is the spring's measured rate: the NLP's dynamics
+    # and loads and the checking simulation must both use it instead of Eq. 47's G d⁴/(8 D³ Na).
+    text, n = re.subn(r"^rate_N_per_m = 0\.0", f"rate_N_per_m = {MEASURED_RATE}", coarse_optimal_text(VERY_COARSE),
+                      flags=re.M)
+    assert n == 1
+    problem = _problem(text)
+    out = solve_problem(problem, progress=False)
+    assert out.status == "optimal", out.nlp.solver_status
+    assert out.nlp.out["rate_N_per_m"] == pytest.approx(MEASURED_RATE, rel=1e-12)
+    assert out.mechanism.rate_N_per_m == pytest.approx(MEASURED_RATE, rel=1e-12)
+    x = out.nlp.x
+    eq47 = float(sp.rate(x["wire_diameter_m"][0], x["mean_diameter_m"][0], x["active_coils"][0],
+                         sp.get_material(problem.mechanism.spring.material).shear_modulus_Pa))
+    assert abs(eq47 - MEASURED_RATE) > 0.05 * MEASURED_RATE   # the override is what is used, not a coincidence
+    # the same rate on both sides: the NLP's speed figure is the check's to the usual 2 %
+    assert out.verification["agree_within_2_percent"], out.verification
+
+
+def test_overrides_are_design_constraints_keys():
+    problem = _problem(coarse_optimal_text(VERY_COARSE))
+    env = envelope(problem, 2.0)
+    assert env.limits is problem.design.constraints     # the config object, not copies of its fields
+    tight = with_overrides(env, {"max_friction_loss_J": 1.5})
+    assert tight.limits.max_friction_loss_J == 1.5 and env.limits.max_friction_loss_J != 1.5
+    with pytest.raises(ValueError, match="max_frobnication"):
+        with_overrides(env, {"max_frobnication": 1.0})
+
+
+def test_every_envelope_field_is_documented():
+    doc = Envelope.__doc__
+    missing = [f.name for f in dataclasses.fields(Envelope) if f.name not in doc]
+    assert missing == []
