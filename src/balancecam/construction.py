@@ -24,6 +24,7 @@ from ._backend import is_symbolic
 from .cam import (SMOOTHING_KINDS, PeriodicLift, PeriodicSpline, moving_average, profile_check,
                   resample_periodic, smooth_moving_average, smooth_periodic)
 from .errors import UserError
+from .mechanism import spring_energy, spring_force
 
 TORQUE_CONVENTIONS = ("thesis", "energy")
 THESIS_SMOOTHING = ("movmean", "box", "gaussian", "none")
@@ -177,7 +178,7 @@ def thesis_cam(crank_angle_deg, torque_Nm, spring_rate, preload, initial_radius,
     r[0] = initial_radius
     tan_psi[0] = t_cam[0] / (initial_radius * preload)
     for i in range(1, n + 1):
-        fs = spring_rate * (r[i - 1] - initial_radius) + preload
+        fs = spring_force(r[i - 1] - initial_radius, spring_rate, preload)
         tan_psi[i] = t_cam[i] / (r[i - 1] * fs)
         r[i] = r[i - 1] + dphi * r[i - 1] * tan_psi[i]
     psi = np.arctan(tan_psi)
@@ -186,8 +187,8 @@ def thesis_cam(crank_angle_deg, torque_Nm, spring_rate, preload, initial_radius,
     pitch = np.column_stack([r * np.cos(phi), r * np.sin(phi)])
     surface = pitch - roller_radius * np.column_stack([np.cos(phi - psi), np.sin(phi - psi)])
     lift = r - initial_radius
-    force = spring_rate * lift + preload
-    energy = preload * lift + 0.5 * spring_rate * lift**2
+    force = spring_force(lift, spring_rate, preload)
+    energy = spring_energy(lift, spring_rate, preload)
     work = np.concatenate([[0.0], np.cumsum(t_cam[1:] * dphi)])
     closure = float(r[-1] - r[0])
     detrended = lift[:-1] - closure * np.arange(n) / n

@@ -74,8 +74,6 @@ def run(args) -> int:
         raise UserError(f"--smooth-deg: {args.smooth_deg:g} must be from 0 to 360")
     if not 2 <= args.teeth <= 10_000:
         raise UserError(f"--teeth: {args.teeth} must be from 2 to 10000")
-    if not 0 <= args.missing_teeth < args.teeth // 2:
-        raise UserError(f"--missing-teeth: {args.missing_teeth} must be from 0 to below half of --teeth")
     if not 0 < args.inertia_kg_m2 <= 100:
         raise UserError(f"--inertia-kg-m2: {args.inertia_kg_m2:g} must be > 0 and at most 100")
     if not -720 <= args.phase_offset_deg <= 720:

@@ -11,6 +11,7 @@ import numpy as np
 
 from .._plotting import pyplot
 from ..errors import UserError
+from ..optimize.front import OBJECTIVES
 from ..optimize.pareto import sweep
 from ..optimize.pareto_report import compare_with_front, find_compare_problem, thesis_point
 from ..output import result_dir, write_json
@@ -37,7 +38,7 @@ def register(subparsers):
     p.add_argument("problem", metavar="PROBLEM.toml", help="problem file with [engine], [mechanism] and [design]")
     p.add_argument("--points", type=int, default=15, metavar="N", help="points on the sweep, the unconstrained "
                    "design included (default 15)")
-    p.add_argument("--objective", default="friction", choices=("friction", "spring_mass", "outer_radius"),
+    p.add_argument("--objective", default="friction", choices=tuple(OBJECTIVES),
                    help="second objective (default friction)")
     p.add_argument("--workers", type=int, metavar="K", help="points solved at once (default 2 locally, the "
                    "cluster's threads with --scheduler; 1 = serial in this process)")
