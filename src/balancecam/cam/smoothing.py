@@ -211,9 +211,15 @@ def moving_average(x, n_points, endpoints="periodic"):
 
 
 def resample_periodic(angle, values, new_angle, period):
-    """Periodic linear interpolation of ``values(angle)`` at ``new_angle`` (same unit as ``period``)."""
+    """Periodic linear interpolation of ``values(angle)`` at ``new_angle`` (same unit as ``period``).
+
+    A closing sample (the last angle one period after the first) repeats the
+    first and is dropped, so it does not stand beside it at the same angle.
+    """
     angle = np.asarray(angle, dtype=float)
     values = np.asarray(values, dtype=float)
+    if angle.size > 1 and np.isclose(angle[-1] - angle[0], period):
+        angle, values = angle[:-1], values[:-1]
     return np.interp(np.mod(new_angle, period), np.mod(angle, period), values, period=period)
 
 

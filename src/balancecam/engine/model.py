@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..cam import resample_periodic
 from . import inertia as inertia_mod
 from . import kinematics as kin
 from . import losses, thermo
@@ -140,15 +141,6 @@ class EngineCycle:
     def imep_Pa(self) -> float:
         """Indicated mean effective pressure, work per cycle / displacement [Pa]."""
         return self.indicated_work_J / self.displacement_m3
-
-
-def resample_periodic(angle_deg, values, theta_deg, cycle_deg):
-    """Linear periodic interpolation of samples over one cycle onto ``theta_deg``."""
-    a = np.asarray(angle_deg, dtype=float)
-    v = np.asarray(values, dtype=float)
-    if np.isclose(a[-1], cycle_deg):  # a closing point repeats the first
-        a, v = a[:-1], v[:-1]
-    return np.interp(theta_deg, a, v, period=cycle_deg)
 
 
 def rotating_inertia(engine: EngineConfig):
