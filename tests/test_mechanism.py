@@ -4,12 +4,14 @@ import math
 
 import casadi as ca
 import numpy as np
+import pytest
 
 from balancecam.mechanism import (follower_forces, guide_friction_factor, mechanism_torque, spring_energy,
                                   tan_pressure_angle)
 
 G = 2.0
 KW = dict(rate_N_per_m=24.2e3, preload_N=242.0, mass_kg=0.2, base_radius_m=0.05, gear_ratio=G)
+R0 = KW["base_radius_m"]
 FRICTION = dict(guide_spacing_m=0.08, guide_overhang_m=0.03, mu_bushing=0.03, mu_guide=0.20)
 
 
@@ -22,13 +24,61 @@ def _lift(th):
     return s, s1 / G, s2 / G**2
 
 
-def test_torque_is_eq_104_across_the_gears():
-    # Without friction and follower mass, T_crank = T_cam / g with T_cam = F_s tan ψ r (Eq. 104, r = R0 + s).
-    th = np.linspace(0, 4 * math.pi, 400, endpoint=False)
+def _pitch_point(th, e):
+    """Roller centre in the cam frame, written out from the convention of balancecam.cam (module docstring):
+    follower axis u(φ) = (cos φ, sin φ), v = u turned +90°, P = (√(R0² − e²) + s) u + e v, φ = θ/g."""
+    phi = th / G
+    d = math.sqrt(R0**2 - e**2) + _lift(th)[0]
+    u = np.array([np.cos(phi), np.sin(phi)])
+    v = np.array([-np.sin(phi), np.cos(phi)])
+    return d * u + e * v, u, v
+
+
+@pytest.mark.parametrize("e", [0.0, 0.012, -0.008])
+def test_torque_is_the_moment_of_the_contact_force_about_the_cam_centre(e):
+    # Statics instead of virtual work (thesis Eq. 102–104 derive T from F_s and ψ): the frictionless
+    # contact force on the follower acts along the pitch curve's normal through the roller centre P;
+    # its axial component balances F_s + m s̈ (Eq. 105 and the follower's inertia), its moment about
+    # the cam centre is the cam torque, and the gears pass T_cam dφ = T_crank dθ (T_crank = T_cam / g).
+    # The pitch curve's tangent comes from central differences of P in crank angle, not from s_θ.
+    th = np.linspace(0, 4 * math.pi, 97, endpoint=False)
+    h = 1e-5                                         # rad of crank: O(h²) ≈ 1e-10, round-off ≈ 1e-16/h ≈ 1e-11
+    P, u, v = _pitch_point(th, e)
+    tangent = (_pitch_point(th + h, e)[0] - _pitch_point(th - h, e)[0]) / (2 * h)
+    n = np.array([tangent[1], -tangent[0]]) / np.hypot(*tangent)   # tangent turned −90°: the outward normal
+    assert np.all(np.sum(n * P, axis=0) > 0)
     s, st, stt = _lift(th)
-    T, f = mechanism_torque(s, st, stt, 157.0, **{**KW, "mass_kg": 0.0})
-    eq104 = f["spring_N"] * tan_pressure_angle(s, st, 0.05, G) * (0.05 + s) / G
-    np.testing.assert_allclose(T, eq104, rtol=1e-12, atol=1e-12)
+    omega = 157.0
+    axial = KW["rate_N_per_m"] * s + KW["preload_N"] + KW["mass_kg"] * omega**2 * stt
+    N = axial / np.sum(n * u, axis=0)                # contact force magnitude: N (n·u) = F_ax
+    force_on_cam = -N * n
+    T_cam = P[0] * force_on_cam[1] - P[1] * force_on_cam[0]
+    T, f = mechanism_torque(s, st, stt, omega, **KW, offset_m=e)
+    # tolerance: the finite-difference error above, relative to the largest torque
+    np.testing.assert_allclose(T, T_cam / G, rtol=0, atol=1e-8 * np.abs(T).max())
+    np.testing.assert_allclose(f["normal_N"], N, rtol=0, atol=1e-8 * N.max())
+    # the pressure angle is the angle from the follower axis u to the normal, positive while rising
+    # (cam.pressure_angle's convention), which turns the normal towards −v
+    np.testing.assert_allclose(f["tan_psi"], -np.sum(n * v, axis=0) / np.sum(n * u, axis=0), rtol=0, atol=1e-9)
+    side = N * np.sum(n * v, axis=0)                 # the guides take the contact force's lateral part
+    np.testing.assert_allclose(np.abs(f["side_N"]), np.abs(side), rtol=0, atol=1e-8 * N.max())
+
+
+@pytest.mark.parametrize("e", [0.0, 0.006, -0.004])
+def test_tan_pressure_angle_of_an_eccentric_disc_in_crank_angle(e):
+    # Closed form (tests/test_cam.py, eccentric circle cam): a disc of radius Rc centred eps off the
+    # cam centre gives ψ = −asin((e + eps sin φ)/(Rc + rr)). mechanism.tan_pressure_angle takes the
+    # crank-angle slope s_θ = s_φ / g: the same ψ at φ = θ/g. Exact formulas: round-off only.
+    Rc, eps, rr, r0 = 0.040, 0.008, 0.009, 0.045
+    th = np.linspace(0, 2 * math.pi * G, 721)
+    phi = th / G
+    rho = Rc + rr
+    q = e + eps * np.sin(phi)
+    w = np.sqrt(rho**2 - q**2)
+    s = eps * np.cos(phi) + w - math.sqrt(r0**2 - e**2)
+    s_phi = -eps * np.sin(phi) - q * eps * np.cos(phi) / w
+    psi = -np.arcsin(q / rho)
+    np.testing.assert_allclose(tan_pressure_angle(s, s_phi / G, r0, G, e), np.tan(psi), rtol=0, atol=1e-12)
 
 
 def test_frictionless_mechanism_returns_the_energy_it_takes():
