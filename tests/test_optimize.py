@@ -106,11 +106,6 @@ def test_nlp_and_resimulation_agree_within_2_percent(solved):
     assert solved.verification["relative_difference"] < 0.02
 
 
-def test_lower_bound_is_below_the_design(solved):
-    lb = solved.bound.lower_bound_velocity_std_rad_s
-    assert 0.0 <= lb <= solved.evaluation.metrics["residual_velocity_std_rad_s"]
-
-
 def test_convex_bound_against_its_closed_forms(solved):
     # Two ends of the relaxation with closed forms (the GX120 torque on the NLP grid):
     # no spring, no follower, no friction: nothing can move energy, so the bound is the
@@ -130,6 +125,69 @@ def test_convex_bound_against_its_closed_forms(solved):
     np.testing.assert_allclose(none.lower_bound_velocity_std_rad_s, swing.std() / (I * w_max), rtol=1e-5)
     full = convex_bound(th, T, I, w_max, energy_capacity_J=2.0 * np.ptp(swing), energy_rate_J_per_rad=1e6)
     assert full.lower_bound_velocity_std_rad_s < 1e-6 * none.lower_bound_velocity_std_rad_s
+
+
+@pytest.mark.parametrize("fraction", [0.1, 0.6])
+def test_convex_bound_with_a_capacity_limit_is_the_clipped_swing(solved, fraction):
+    # Closed form between the two ends above: no follower, no friction, a spring that may hold at most
+    # C = fraction × the swing's range, at any rate. Then E = S − U with 0 ≤ U ≤ C, and the least
+    # variance has E_i = clip(c, S_i − C, S_i) with c = mean(E) (the KKT conditions of
+    # min Σ (E_i − Ē)² over a box: each E_i as near the common mean as its box allows),
+    # c found here by bisection (brentq) — no QP. Tolerance: Clarabel's default tolerances (1e-8)
+    # as in the test above for the bound; its primal E to 1e-3 of C (its optimum is flat there).
+    from scipy.optimize import brentq
+
+    from balancecam.optimize.bound import convex_bound
+
+    eng = solved.engine_nlp
+    th, T = eng.theta_rad, eng.torque(eng.omega_mean_rad_s)
+    I, w_max = eng.inertia_kg_m2, 1.05 * eng.omega_mean_rad_s
+    h = th[1] - th[0]
+    W = np.concatenate([[0.0], np.cumsum(0.5 * h * (T + np.roll(T, -1)))])   # trapezoidal work, periodic
+    S = W[:-1] - W[-1] * th / (h * th.size)
+    C = fraction * np.ptp(S)
+    c = brentq(lambda c: np.mean(np.clip(c, S - C, S)) - c, S.min() - C, S.max(), xtol=1e-14)
+    E = np.clip(c, S - C, S)
+    got = convex_bound(th, T, I, w_max, energy_capacity_J=C, energy_rate_J_per_rad=1e6)
+    np.testing.assert_allclose(got.lower_bound_velocity_std_rad_s, E.std() / (I * w_max), rtol=1e-5)
+    np.testing.assert_allclose(got.kinetic_energy_J, E - E.mean(), rtol=0, atol=1e-3 * C)
+    # and the limit binds: less than the spring-free bound, more than the free spring's 0
+    assert 0.05 < E.std() / S.std() < 0.95
+
+
+def test_the_solved_design_lies_inside_the_relaxation(solved):
+    # The bound's claim (optimize/bound.py): every design inside the envelope is a feasible point of
+    # the relaxation, so the relaxation limited to what *this* design does — its own spring energy
+    # swing and rate, follower kinetic energy and friction (from the NLP's solution on its grid,
+    # P s + ½ k s², (P + k s) s_θ, ½ m (ω s_θ)², T_mech − T_cons), its own inertia with the plate and
+    # its own peak speed — must bound its checked residual from below.
+    # That comparison is not vacuous: the limited bound keeps about 70 % of the residual (the shipped
+    # bound, over the whole variable box, is ~1e-8 rad/s: a spring in the box can hold the whole swing).
+    from balancecam.optimize.bound import convex_bound
+
+    eng, o, x = solved.engine_nlp, solved.nlp.out, solved.nlp.x
+    g, th = eng.gear_ratio, eng.theta_rad
+    h = th[1] - th[0]
+    s, s_phi = (np.asarray(o[k], dtype=float).ravel() for k in ("lift_m", "lift_slope_m_per_rad"))
+    w = np.asarray(o["omega_rad_s"], dtype=float).ravel()
+    k, P = float(o["rate_N_per_m"]), float(x["preload_N"][0])
+    U = P * s + 0.5 * k * s * s
+    dU = (P + k * s) * s_phi / g
+    m = solved.mechanism.follower_mass_kg + float(o["spring_mass_kg"]) / 3.0
+    K = 0.5 * m * (w * s_phi / g) ** 2
+    friction = np.asarray(o["mechanism_torque_Nm"], dtype=float).ravel() - np.asarray(o["conservative_torque_Nm"],
+                                                                                       dtype=float).ravel()
+    metrics = solved.evaluation.metrics
+    own = convex_bound(th, eng.torque(eng.omega_mean_rad_s), metrics["total_inertia_kg_m2"], w.max(),
+                       energy_capacity_J=np.ptp(U), energy_rate_J_per_rad=np.abs(dU).max(), kinetic_capacity_J=K.max(),
+                       dissipation_rate_J_per_rad=friction.max(), friction_budget_J=h * friction.sum())
+    residual = metrics["residual_velocity_std_rad_s"]
+    assert own.status == "optimal"
+    assert 0.25 * residual < own.lower_bound_velocity_std_rad_s <= residual
+    # and the shipped bound's limits over the variable box contain this design's
+    b = solved.bound
+    assert np.ptp(U) <= b.energy_capacity_J and np.abs(dU).max() <= b.energy_rate_limit_J_per_rad
+    assert w.max() <= b.omega_max_rad_s
 
 
 def test_same_input_same_design():
