@@ -121,8 +121,13 @@ def test_out_metavar_is_dir_everywhere():
     from balancecam.cli import build_parser
 
     subs = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    with_out = set()
     for name, sp in subs.choices.items():
         for a in sp._actions:
             if "--out" in a.option_strings:
                 assert a.metavar == "DIR", name
+                with_out.add(name)
             assert not any(c.isupper() for o in a.option_strings for c in o) or name == "spring", (name, a.option_strings)
+    # the metavar check ran for every command that writes a folder: all but report (writes into the
+    # design folder it reads) and spring (prints)
+    assert with_out == set(subs.choices) - {"report", "spring"}, with_out

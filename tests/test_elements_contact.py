@@ -95,6 +95,10 @@ def test_material_table_rows():
         if not math.isnan(m.yield_strength_Pa):
             assert m.yield_strength_Pa < m.tensile_strength_Pa
             assert m.allowable_key_pressure_Pa == m.yield_strength_Pa
+        else:  # no published yield: no key allowable either (never a made-up number)
+            assert math.isnan(m.allowable_key_pressure_Pa)
+    # only the case-hardened grade lacks a published core yield (its source says so)
+    assert [k for k, m in c.CAM_MATERIALS.items() if math.isnan(m.yield_strength_Pa)] == ["16mncr5_case"]
     # C45+N: R_m 620 MPa -> 182 HB (Shigley Eq. 2-17) -> 2.22*182 + 200 = 604 MPa
     np.testing.assert_allclose(c.get_cam_material("c45n").allowable_contact_Pa, 604.04e6, rtol=1e-9)
     # carburised grade 1: 180 kpsi (Shigley Table 14-6, Mott Table 9-9) = 1241 MPa

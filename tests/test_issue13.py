@@ -363,7 +363,11 @@ def test_bad_design_folders(design, tmp_path, cmd, kind):
             "evaluate": ["evaluate", design, ROOT / "problems" / "gx120_optimal.toml", "--out", tmp_path / "o"],
             "export": ["export", design, "--out", tmp_path / "o"]}[cmd]
     if cmd == "report" and kind == "nan profile":
-        pytest.skip("report reads design.json only")
+        # report reads design.json only (the figures are recorded there): the damaged profile
+        # is not its business, so it succeeds instead of refusing the folder
+        rc, _, err = run(argv)
+        assert rc == 0 and "Traceback" not in err and (design / "report.md").is_file(), err
+        return
     expect_error(argv, "design", tmp_path / "o")
     assert sorted(p.name for p in design.iterdir()) == before
 

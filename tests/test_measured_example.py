@@ -128,8 +128,8 @@ def test_round_trip_through_the_engine_csv_source(tmp_path):
     # integrating the torque undoes the differentiation, and the smoothing only
     # rounds the speed curve (0.08 % rms here)
     text = (HERE.parent / "gx120_idle.toml").read_text()
-    if 'source = "model"' not in text:
-        pytest.skip("gx120_idle.toml no longer has the source line this test edits")
+    # the edit must apply (a skip here would let the round trip go untested unnoticed)
+    assert text.count('source = "model"') == 1, "gx120_idle.toml's engine source line changed: update this test"
     torque = tmp_path / "torque.csv"
     torque.write_bytes((HERE / "gx120_measured_torque.csv").read_bytes())
     problem = tmp_path / "measured.toml"

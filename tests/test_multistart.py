@@ -24,6 +24,9 @@ def test_starts_cover_the_box_as_a_latin_hypercube():
     v = design_variables(p)
     starts = spread_starts(p, 6, seed=3)
     assert starts[0] is None and len(starts) == 6
+    # the stratum check below runs for the free variables of gx120_optimal.toml (R0 and the window are fixed)
+    assert {n for n, var in v.items() if not var.fixed} == {"wire_diameter_m", "mean_diameter_m", "active_coils",
+                                                            "free_length_m", "preload_N", "plate_thickness_m"}
     for name, var in v.items():
         if var.fixed:
             assert all(name not in s for s in starts[1:])

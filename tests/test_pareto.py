@@ -176,7 +176,10 @@ def test_coarse_front_is_monotone_feasible_and_above_the_thesis(coarse_front):
     np.testing.assert_allclose(eps[:-1], fric[-1] * np.arange(1, 4) / 4, rtol=1e-9)
     # the thesis design (its own construction, same engine and limits) is no better than the front
     assert summ["thesis"]["thesis_at_or_above"]
-    assert summ["knee"] is None or rows[summ["knee"]["index"]]["knee"] == "1"
+    # four feasible points with rising friction and falling std are all on the front: a knee exists
+    # (pareto.knee_index returns None only for fewer than three front points or a flat axis)
+    assert summ["knee"] is not None
+    assert [r["knee"] for r in rows].count("1") == 1 and rows[summ["knee"]["index"]]["knee"] == "1"
 
 
 def test_coarse_front_writes_a_solve_format_folder_per_point(coarse_front):
@@ -193,8 +196,10 @@ def test_coarse_front_writes_a_solve_format_folder_per_point(coarse_front):
             rec["metrics"]["residual_velocity_std_rad_s"], rel=1e-9)
         assert float(r["wire_diameter_m"]) == pytest.approx(rec["spring"]["wire_diameter_m"], rel=1e-9)
     knee = summ["knee"]
-    if knee is not None:
-        assert (out / knee["design_dir"] / "report.html").is_file()
+    assert knee is not None  # see the test above
+    assert (out / knee["design_dir"] / "report.html").is_file()
+    # --html knee: the knee's folder only
+    assert [p.parent for p in out.rglob("report.html")] == [out / knee["design_dir"]]
 
 
 @pytest.fixture(scope="module")

@@ -55,6 +55,12 @@ def test_report_lists_every_constraint_with_its_status(seed_folder):
             # 4 significant digits in the table, in the engineering unit of the row (MPa, mm, N, h)
             assert shown == pytest.approx(c["value"] * c["show_factor"], rel=5e-4)
             assert f"| {c['show_unit'] or '-'} |" in row  # a dimensionless row shows '-'
+        else:
+            # no number to show: the row says why instead (the thesis spring, L0 = 80 mm, D = 27 mm, is
+            # below Shigley's absolute-stability length 2.63 D/α, Eq. 10-13: its buckling safety has no value)
+            assert c["value"] is None, (name, c["value"])
+            want = {"spring_buckling_safety": "absolutely stable"}.get(name, "none (does not apply)")
+            assert row.split("|")[3].strip() == want, row
     # the thesis design violates limits (pressure angle, spring stress, machine elements): the verdict names them
     failed = [k for k, c in rec["constraints"].items() if not c["satisfied"]]
     assert failed and f"**Verdict: FAIL: {len(failed)} constraint(s) violated** — {', '.join(failed)}" in md
