@@ -1,10 +1,12 @@
 """The coarse copy of problems/gx120_optimal.toml shared by the slower end-to-end tests.
 
 4° NLP grid, 1° engine and verification step, 36 lift nodes: the same physics
-about 4× faster than the shipped problem.
+about 4× faster than the shipped problem. Its continuous solve is done once per
+session (``coarse_design`` in tests/conftest.py).
 """
 
 import re
+import tomllib
 from pathlib import Path
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
@@ -21,3 +23,17 @@ def coarse_optimal_text(settings=COARSE) -> str:
         if n != 1:
             raise AssertionError(f"{key} not found once in gx120_optimal.toml")
     return text
+
+
+def coarse_problem(settings=COARSE, name="coarse_optimal", **design):
+    """The coarse problem; ``section__name=value`` keyword arguments edit ``[design.<section>]``.
+
+    ``coarse_problem(solver__max_iter=300)`` sets ``design.solver.max_iter``.
+    """
+    from balancecam.problem import problem_from_dict
+
+    data = tomllib.loads(coarse_optimal_text(settings))
+    for key, value in design.items():
+        section, field = key.split("__")
+        data["design"].setdefault(section, {})[field] = value
+    return problem_from_dict(data, name=name, path=PROBLEMS / "gx120_optimal.toml")

@@ -1,8 +1,8 @@
 """balancecam.api: the Design result (short repr, arrays, write) on the coarse GX120 problem.
 
-The coarse problem of tests/_coarse.py is solved once without the spring search
-(it is the search's own tests' job, tests/test_discrete.py); the folder written
-by Design.write is compared with the command's files.
+The coarse problem of tests/_coarse.py, solved once per session without the
+spring search (tests/conftest.py; the search is tests/test_discrete.py's job);
+the folder written by Design.write is compared with the command's files.
 """
 
 import json
@@ -14,14 +14,13 @@ from balancecam.api import solve
 
 
 @pytest.fixture(scope="module")
-def design():
-    import tomllib
+def design(coarse_design):
+    """The session's continuous solve (tests/conftest.py, api.solve(..., discrete=False)), its record copied:
+    Design.write adds the export's file list to the record it writes."""
+    import copy
+    import dataclasses
 
-    from _coarse import coarse_optimal_text
-
-    from balancecam.problem import problem_from_dict
-
-    return solve(problem_from_dict(tomllib.loads(coarse_optimal_text()), name="coarse_api"), discrete=False)
+    return dataclasses.replace(coarse_design, record=copy.deepcopy(coarse_design.record))
 
 
 def test_repr_is_short_and_says_the_verdict(design):

@@ -1,9 +1,9 @@
 """The constraint registry (balancecam.constraints) as the NLP and the check share it.
 
 One coarse solve of problems/gx120_optimal.toml (tests/_coarse.py: 4° NLP grid,
-1° verification, 36 lift nodes; speed range 1200-3600 rpm, 6-harmonic lift,
-6201 roller, 42CrMo4 plate, m3 gears) is reused by every test through the
-module-scoped ``solved`` fixture; the rest is NumPy/CasADi arithmetic and a
+1° verification, 36 lift nodes; speed range 1200-3600 rpm, 4-harmonic lift,
+6201 roller, 42CrMo4 plate, m3 gears), the session's ``coarse_design``
+(tests/conftest.py), is reused by every test through the ``solved`` fixture; the rest is NumPy/CasADi arithmetic and a
 few ``evaluate`` calls on that design (about 1 s each).
 """
 
@@ -39,10 +39,9 @@ def _problem(text):
 
 
 @pytest.fixture(scope="module")
-def solved():
-    problem = _problem(coarse_optimal_text())
-    out = solve_problem(problem, progress=False)
-    assert out.status == "optimal", out.nlp.solver_status
+def solved(coarse_design):
+    """The coarse problem's continuous solve (the session's, tests/conftest.py) and its envelope."""
+    problem, out = coarse_design.problem, coarse_design.outcome
     env = envelope(problem, out.cycle.gear_ratio, [out.cycle.speed_rpm])
     return problem, out, env
 

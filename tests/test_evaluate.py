@@ -12,7 +12,7 @@ from balancecam.errors import UserError
 from balancecam.evaluate_designs import evaluate_designs, mechanism_from_design, parse_speeds
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_optimize import small_problem  # noqa: E402  (the coarse gx120_optimal of the optimiser tests)
+from _coarse import coarse_problem  # noqa: E402  (tests/_coarse.py)
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 
@@ -27,14 +27,14 @@ def test_parse_speeds():
 
 
 @pytest.fixture(scope="module")
-def solved_folder(tmp_path_factory):
-    """A continuous solve of the coarse problem written as a design folder."""
-    from balancecam.pipeline import solve_and_record
+def solved_folder(coarse_design, tmp_path_factory):
+    """The session's continuous solve of the coarse problem (tests/conftest.py) written as a design folder."""
+    import copy
+
     from balancecam.record import write_design
 
-    problem = small_problem()
-    outcome, record = solve_and_record(problem, progress=False)
-    assert outcome.status == "optimal"
+    problem, outcome = coarse_design.problem, coarse_design.outcome
+    record = copy.deepcopy(coarse_design.record)   # write_design adds to the record: keep the session's intact
     out = tmp_path_factory.mktemp("evaluate") / "design"
     out.mkdir()
     write_design(out, problem, outcome.mechanism, outcome.evaluation, record, plots=False, cut_files=False)
@@ -80,7 +80,7 @@ def test_sweep_rows_and_nominal_point_of_the_sweep(solved_folder):
     # identical numbers. Phase errors ±4° → 3 rows per speed; the nominal-phase row equals the
     # no-tolerance evaluation.
     problem, out, _ = solved_folder
-    tol = small_problem(robust__phase_tolerance_deg=4.0, robust__phase_points=3)
+    tol = coarse_problem(robust__phase_tolerance_deg=4.0, robust__phase_points=3)
     res = evaluate_designs(tol, [out], speeds_rpm=[1300.0, 1500.0, 1700.0])
     assert len(res.rows) == (1 + 3) * 3
     np.testing.assert_allclose(sorted(res.phase_errors_deg), [-4.0, 0.0, 4.0], atol=1e-12)

@@ -2,7 +2,6 @@
 
 import dataclasses
 import math
-import tomllib
 from pathlib import Path
 
 import casadi as ca
@@ -11,27 +10,15 @@ import pytest
 
 from balancecam.cam import smoothing_factor
 from balancecam.optimize.lift import LiftBasis, NodeLift, fit_nodes
-from balancecam.problem import problem_from_dict
+from _coarse import coarse_problem  # tests/_coarse.py
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 
 
-def small_problem(**design):
-    """gx120_optimal on a coarser grid (4° NLP, 1° verification, 36 nodes): same physics, ~4× faster."""
-    data = tomllib.loads((PROBLEMS / "gx120_optimal.toml").read_text())
-    data["engine"]["crank_step_deg"] = 1.0
-    data["design"]["solver"].update(grid_step_deg=4.0, verify_step_deg=1.0)
-    data["design"]["lift"]["nodes"] = 36
-    for key, value in design.items():
-        section, name = key.split("__")
-        data["design"].setdefault(section, {})[name] = value
-    return problem_from_dict(data, name="small_optimal", path=PROBLEMS / "gx120_optimal.toml")
-
-
 @pytest.fixture(scope="module")
-def solved():
-    from balancecam.optimize.solve import solve_problem
-    return solve_problem(small_problem(), progress=False)
+def solved(coarse_design):
+    """The coarse problem's continuous solve (the session's, tests/conftest.py)."""
+    return coarse_design.outcome
 
 
 def test_trigonometric_interpolation_reproduces_a_trig_polynomial():
@@ -194,7 +181,7 @@ def test_same_input_same_design():
     # Issue 5: the same input gives the same design to 1e-6 relative.
     from balancecam.optimize.solve import solve_problem
 
-    p = small_problem(solver__max_iter=3000)
+    p = coarse_problem(solver__max_iter=3000)
     a = solve_problem(p, progress=False)
     b = solve_problem(p, progress=False)
     for key in ("wire_diameter_m", "mean_diameter_m", "active_coils", "preload_N", "lift_coefficients"):
@@ -206,7 +193,7 @@ def test_infeasible_problem_reports_the_conflicting_constraints():
     # web need 14.8 mm: the envelope and the hub clearance cannot both hold.
     from balancecam.optimize.solve import solve_problem
 
-    p = small_problem(constraints__max_outer_radius_m=0.012, solver__max_iter=300)
+    p = coarse_problem(constraints__max_outer_radius_m=0.012, solver__max_iter=300)
     out = solve_problem(p, progress=False)
     assert out.status == "infeasible"
     assert set(out.nlp.conflicts) & {"max_outer_radius_m", "min_hub_web_m"}
@@ -219,7 +206,7 @@ def test_robust_design_checks_every_operating_point_and_phase():
     # first speed at nominal phase, and the worst case covers all scenarios.
     from balancecam.optimize.solve import solve_problem
 
-    p = small_problem(robust__objective="worst-case", robust__phase_tolerance_deg=4.0, robust__phase_points=3)
+    p = coarse_problem(robust__objective="worst-case", robust__phase_tolerance_deg=4.0, robust__phase_points=3)
     data = {"speed_rpm": 1300.0}, {"speed_rpm": 1700.0}
     from balancecam.optimize.config import ScenarioConfig
     p = p.replace(design=dataclasses.replace(p.design, scenarios=tuple(ScenarioConfig(**d) for d in data)))

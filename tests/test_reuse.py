@@ -18,7 +18,7 @@ from balancecam.optimize import solve as solve_mod
 from balancecam.optimize.discrete import fixed_problem
 from balancecam.optimize.solve import design_variables, envelope, neighbour_start, nlp_engine, nlp_settings, \
     operating_points, solve_problem
-from test_optimize import small_problem
+from _coarse import coarse_problem  # tests/_coarse.py
 
 
 def _inputs(problem):
@@ -28,7 +28,7 @@ def _inputs(problem):
 
 
 def test_structure_key_ignores_bounds_starts_and_parameter_values_only():
-    p = small_problem()
+    p = coarse_problem()
     eng, env, var, st = _inputs(p)
     key = nlp.structure_key(eng, env, var, st)
     held = dict(var, wire_diameter_m=dataclasses.replace(var["wire_diameter_m"], fixed=True, value=0.009))
@@ -45,14 +45,18 @@ def test_structure_key_ignores_bounds_starts_and_parameter_values_only():
 
 
 @pytest.fixture(scope="module")
-def continuous():
-    return solve_problem(small_problem(), progress=False)
+def continuous(coarse_design):
+    """The coarse problem's continuous solve (the session's, tests/conftest.py)."""
+    return coarse_design.outcome
 
 
 def test_warm_prepared_candidate_equals_a_fresh_cold_solve(continuous, monkeypatch):
     # a buyable-spring candidate (d, Na held) re-solved on the continuous solve's prepared NLP from its
     # primal-dual solution, against the same candidate built and solved from the named start alone
-    q = fixed_problem(small_problem(), 0.009, 7.0)
+    q = fixed_problem(coarse_problem(), 0.009, 7.0)
+    # the continuous problem's prepared NLP in the cache (the session's solve may be many solves ago,
+    # evicted from the 4-entry cache): a hit if it is still there, else built as the solve built it
+    solve_mod.prepare(coarse_problem())
     hits = nlp.SOLVERS.hits
     warm = solve_problem(q, progress=False, init=neighbour_start(continuous))
     assert nlp.SOLVERS.hits == hits + 1 and warm.nlp.start is not None
@@ -75,7 +79,7 @@ def test_budget_as_parameter_equals_budget_as_number(continuous, monkeypatch):
     # the Pareto ε budget as an NLP parameter (tightened by the numeric rule before it is handed
     # over) gives the design of the NLP with the number written into its row
     eps = 0.5 * continuous.evaluation.metrics["friction_loss_J_per_cycle"]
-    p = small_problem()
+    p = coarse_problem()
     as_parameter = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps},
                                  init=neighbour_start(continuous))
     monkeypatch.setattr(solve_mod, "PARAMETER_KEYS", {})
@@ -91,7 +95,7 @@ def test_budget_as_parameter_equals_budget_as_number(continuous, monkeypatch):
 
 def test_unconstrained_anchor_is_the_unbudgeted_design(continuous):
     # an infinite budget (the sweep's anchor) is a parameter far beyond any design: the continuous optimum
-    anchor = solve_problem(small_problem(), progress=False, overrides={"max_friction_loss_J": math.inf})
+    anchor = solve_problem(coarse_problem(), progress=False, overrides={"max_friction_loss_J": math.inf})
     assert anchor.status == "optimal"
     np.testing.assert_allclose(anchor.nlp.objective, continuous.nlp.objective, rtol=1e-6)
     assert "max_friction_loss_J" not in anchor.evaluation.constraints  # the check holds no budget row
