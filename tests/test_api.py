@@ -10,8 +10,6 @@ import json
 import numpy as np
 import pytest
 
-from balancecam.api import solve
-
 
 @pytest.fixture(scope="module")
 def design(coarse_design):

@@ -60,8 +60,9 @@ def expect_error(argv, key, out=None, cmd=None):
     lines = error_lines(err)
     assert len(lines) == 1 and "Traceback" not in err, err
     assert key in lines[0], lines[0]
-    if cmd:
-        assert lines[0].startswith(f"balancecam {cmd}: error: ")
+    # every error line names its command (argv[0] unless told otherwise)
+    cmd = cmd or str(argv[0])
+    assert lines[0].startswith(f"balancecam {cmd}: error: "), lines[0]
     if out is not None:
         assert not Path(out).exists() or Path(out).is_file()
     return lines[0]
