@@ -486,6 +486,8 @@ def test_infeasible_problem_names_registry_groups():
     names = {SUFFIX.sub("", k) for k in conflicts}
     assert names <= set(cons.BY_NAME), names - set(cons.BY_NAME)
     assert names & {"max_outer_radius_m", "min_hub_web_m"}
+    assert set(conflicts) & {"max_outer_radius_m", "min_hub_web_m"}   # the design rows carry no suffix
+    assert out.mechanism is None  # never reported as a design
 
 
 # ---------------------------------------------------------------------------

@@ -188,18 +188,6 @@ def test_same_input_same_design():
         np.testing.assert_allclose(a.nlp.x[key], b.nlp.x[key], rtol=1e-6, atol=1e-12)
 
 
-def test_infeasible_problem_reports_the_conflicting_constraints():
-    # A cam whose outer radius must stay below 12 mm while the bore, keyway and
-    # web need 14.8 mm: the envelope and the hub clearance cannot both hold.
-    from balancecam.optimize.solve import solve_problem
-
-    p = coarse_problem(constraints__max_outer_radius_m=0.012, solver__max_iter=300)
-    out = solve_problem(p, progress=False)
-    assert out.status == "infeasible"
-    assert set(out.nlp.conflicts) & {"max_outer_radius_m", "min_hub_web_m"}
-    assert out.mechanism is None  # never reported as a design
-
-
 def test_robust_design_checks_every_operating_point_and_phase():
     # Two speeds × ±4° of cam phase, worst case. Every scenario's NLP figure must
     # match its own independent re-simulation (2 %), the main evaluation is the
