@@ -54,3 +54,21 @@ def test_every_envelope_field_is_documented():
     doc = Envelope.__doc__
     missing = [f.name for f in dataclasses.fields(Envelope) if f.name not in doc]
     assert missing == []
+
+
+def test_a_limit_with_no_published_value_is_not_imposed_and_says_it_was_not_checked():
+    # 16MnCr5 case-hardened has no published core yield, so its key allowable is nan
+    # (elements/contact.py). The NLP once fed the nan into its rows (IPOPT:
+    # Invalid_Number_Detected) while the check counted it as met; now the NLP leaves the
+    # row out and the check and the verdict say the key was not checked.
+    from balancecam.report import design_verdict
+
+    text = coarse_optimal_text(VERY_COARSE)
+    assert text.count('material = "42crmo4_qt"') == 1
+    problem = _problem(text.replace('material = "42crmo4_qt"', 'material = "16mncr5_case"'), name="coarse_16mncr5")
+    out = solve_problem(problem, progress=False)
+    assert out.status == "optimal", out.nlp.solver_status
+    rec = out.evaluation.constraints["max_key_pressure_Pa"]
+    assert rec["unchecked"] and rec["margin"] is None and rec["value"] > 0
+    level, verdict, detail = design_verdict({"status": "optimal", "constraints": out.evaluation.constraints})
+    assert level != "pass" and "max_key_pressure_Pa not checked" in detail

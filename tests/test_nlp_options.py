@@ -127,12 +127,14 @@ def test_zero_lift_at_crank_zero_puts_the_pitch_point_on_the_base_radius(zero_li
             > free.evaluation.metrics["residual_velocity_std_rad_s"])
 
 
-@pytest.mark.xfail(strict=True, reason="src bug: the check tightens the equality's 1 µm limit by limit_margin with "
-                   "scale 1 mm (1e-6 − 0.01·1e-3 = −9 µm), so |s(0)| ≤ −9 µm can never hold")
 def test_zero_lift_design_passes_its_own_check(zero_lift_solved):
-    _, out = zero_lift_solved
+    # The check once tightened the equality's 1 µm tolerance by limit_margin of a 1 mm scale
+    # (1e-6 − 0.01·1e-3 = −9 µm), which no design meets; the margin now takes its share of the
+    # tolerance itself (constraints.tighten with scale 1 µm).
+    problem, out = zero_lift_solved
     rec = out.evaluation.constraints["initial_radius_m"]
     assert rec["value"] <= 1e-6                # the lift at crank 0° is zero (the test above)
+    assert rec["limit"] == pytest.approx(1e-6 * (1 - problem.design.constraints.limit_margin), rel=1e-12)
     assert rec["satisfied"], rec
 
 

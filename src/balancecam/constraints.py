@@ -546,7 +546,9 @@ REGISTRY: tuple[Constraint, ...] = (
                "design.constraints.zero_lift_at_crank_zero",
                value=lambda q: np.abs(q["lift_at_crank_zero_m"]), limit=lambda q, lim: 1e-6,
                smooth=lambda q, L: q["lift_at_crank_zero_m"] * 1e3, equality=True,
-               scale=1e-3, enabled=lambda lim, q: lim.zero_lift_at_crank_zero,
+               # the scale is the 1 µm tolerance itself: the margin then moves it by 1 % of
+               # itself (a 1 mm scale moved it to −9 µm, which no design meets)
+               scale=1e-6, enabled=lambda lim, q: lim.zero_lift_at_crank_zero,
                doc="Pitch radius at crank 0° equals R0 (the thesis' initial radius)"),
     Constraint("min_guide_overhang_m", "guides", "design", "min", "m", ("mm", 1e3),
                "mechanism.follower.guide_overhang_m",
@@ -729,6 +731,11 @@ def record(c: Constraint, value, limit, nominal_limit, where: str = "") -> dict:
     """
     value = None if value is None else float(value)
     limit = float(limit)
+    if math.isnan(limit):
+        # no published allowable (a material table's nan): not checked, and the verdict says so
+        return {"value": value, "limit": limit, "nominal_limit": float(nominal_limit), "kind": c.kind, "unit": c.unit,
+                "margin": None, "relative_margin": None, "satisfied": True, "unchecked": True, "group": c.group,
+                "limit_key": c.limit_key, "at": where, "show_unit": c.show[0], "show_factor": c.show[1], "doc": c.doc}
     if value is None or not math.isfinite(limit):
         margin = math.inf if value is not None or not math.isfinite(limit) else None
         ok = True

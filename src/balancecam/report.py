@@ -242,6 +242,8 @@ def design_verdict(record: dict) -> tuple[str, str, str]:
     cons = record.get("constraints") or {}
     failed = [k for k, c in cons.items() if not c.get("satisfied")]
     warnings = list((record.get("spring") or {}).get("warnings") or [])
+    warnings += [f"{k} not checked: its limit ({c.get('limit_key')}) has no published value"
+                 for k, c in cons.items() if c.get("unchecked")]
     if record.get("export", {}).get("skipped"):
         warnings.append(f"cut files not written: {record['export'].get('reason')}")
     if failed:
@@ -320,10 +322,11 @@ def report_blocks(record: dict, folder: Path) -> list:
         limited = lim is not None and math.isfinite(lim)
         value = show(c.get("value")) if c.get("value") is not None else NO_VALUE.get(name, "none (does not apply)")
         rows.append((c.get("group", ""), name, value,
-                     f"{bound} {show(lim)}" if limited else "not limited",
+                     f"{bound} {show(lim)}" if limited else ("no published value" if c.get("unchecked")
+                                                             else "not limited"),
                      unit or "-", show(a) if limited and a is not None else "",
                      _percent(rel), c.get("at", "") or "",
-                     "OK" if c.get("satisfied") else "**violated**"))
+                     "not checked" if c.get("unchecked") else "OK" if c.get("satisfied") else "**violated**"))
         if rel is not None and rel < 0.01 and c.get("satisfied"):
             active.append(name)
     blocks.append(_table(("element", "constraint", "value", "limit", "unit", "margin", "margin / limit", "worst at",

@@ -690,8 +690,8 @@ def _speed_range_loads(ctx: _Context, geo: dict, state_kw: dict) -> None:
         for cst in active:
             if cst.where in ("state", "operating", "cycle"):
                 L = cst.limit(q, ctx.lim)
-                if not isinstance(L, ca.SX) and math.isinf(float(L)):
-                    continue  # reported by the check, not limited
+                if not isinstance(L, ca.SX) and not math.isfinite(float(L)):
+                    continue  # no limit (inf) or no published one (nan): reported by the check
                 ctx.impose(cst, q, tag)
 
 
