@@ -19,7 +19,7 @@ from balancecam.cli import main as balancecam
 from balancecam.errors import UserError
 from balancecam.optimize import front, pareto_report
 from balancecam.problem import load_problem, problem_from_payload, problem_payload
-from _coarse import coarse_optimal_text  # noqa: E402  (tests/_coarse.py)
+from _coarse import VERY_COARSE, coarse_optimal_text  # noqa: E402  (tests/_coarse.py)
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 
@@ -130,13 +130,13 @@ def test_pareto_cli_errors_are_one_line(capsys):
 
 
 def coarse_problem(tmp_path: Path, name="coarse") -> Path:
-    """gx120_optimal.toml with a coarser NLP (4° grid, 36 nodes) and a 1° verification.
+    """gx120_optimal.toml with a very coarse NLP (8° grid, 24 nodes) and a 1° verification.
 
-    The larger constraint back-off (1 % instead of 0.2 %) keeps the 4°-grid
+    The larger constraint back-off (1 % instead of 0.2 %) keeps the 8°-grid
     designs feasible at the 1° check (the pressure angle peaks between grid
     points); the physics is unchanged.
     """
-    text = coarse_optimal_text()
+    text = coarse_optimal_text(VERY_COARSE)
     subs = [(r'name = "gx120_optimal"', f'name = "{name}"'),
             (r"verify_step_deg = 1\.0", "verify_step_deg = 1.0\nconstraint_backoff = 0.01")]
     for pat, rep in subs:
@@ -241,7 +241,8 @@ def test_dask_cluster_gives_the_in_process_numbers(coarse_front, two_point_front
     distributed = pytest.importorskip("dask.distributed")
     prob = coarse_front[0]
     rows = two_point_front[1]
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None,
+    # one worker process: another process than this one is the claim, and each worker pays its imports
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=None,
                                   processes=True) as cluster:
         rc = balancecam(["pareto", str(prob), "--points", "2", "--scheduler", cluster.scheduler_address,
                          "--compare", "none", "--html", "none", "--out", str(tmp_path / "dask")])
