@@ -16,11 +16,13 @@ mass or the cam's outer radius. The sweep is
 
 The ε-constraint method (Haimes, Lasdon & Wismer 1971; Miettinen, *Nonlinear
 Multiobjective Optimization*, 1999, §3.2) also finds non-convex parts of a
-front, which a weighted sum cannot. The levels are solved in rounds of K
-(the number of workers) from the largest ε down; ``start="nearest"`` starts
-each from the NLP solution of the nearest already-solved level (a serial
-warm-start chain when K = 1), ``start="bound"`` from the solver's own start
-built from the convex relaxation (independent of the other points).
+front, which a weighted sum cannot. The levels are solved as chains of
+neighbours, one per worker (one down from the anchor, one up from the
+smallest budget, further ones spread between; a serial chain from the
+anchor when K = 1); with ``start="nearest"`` each point starts from the
+previous one of its chain (primal–dual), with ``start="bound"`` from the
+solver's own start built from the convex relaxation (independent of the
+other points).
 
 This module runs the sweep (:func:`sweep`: the points, the worker processes or
 a dask cluster, the warm-start chains, the progress line); the front maths is
