@@ -731,12 +731,10 @@ def record(c: Constraint, value, limit, nominal_limit, where: str = "") -> dict:
     """
     value = None if value is None else float(value)
     limit = float(limit)
-    if math.isnan(limit):
-        # no published allowable (a material table's nan): not checked, and the verdict says so
-        return {"value": value, "limit": limit, "nominal_limit": float(nominal_limit), "kind": c.kind, "unit": c.unit,
-                "margin": None, "relative_margin": None, "satisfied": True, "unchecked": True, "group": c.group,
-                "limit_key": c.limit_key, "at": where, "show_unit": c.show[0], "show_factor": c.show[1], "doc": c.doc}
-    if value is None or not math.isfinite(limit):
+    unchecked = math.isnan(limit)   # no published allowable (a material table's nan): the verdict says so
+    if unchecked:
+        margin, ok = None, True
+    elif value is None or not math.isfinite(limit):
         margin = math.inf if value is not None or not math.isfinite(limit) else None
         ok = True
     else:
@@ -744,9 +742,12 @@ def record(c: Constraint, value, limit, nominal_limit, where: str = "") -> dict:
         ok = bool(margin >= -1e-6 * max(abs(limit), c.scale * 1e-3))
     rel = (margin / abs(limit)) if (margin is not None and math.isfinite(margin) and limit not in (0.0,)
                                     and math.isfinite(limit)) else None
-    return {"value": value, "limit": limit, "nominal_limit": float(nominal_limit), "kind": c.kind, "unit": c.unit,
-            "margin": margin, "relative_margin": rel, "satisfied": ok, "group": c.group, "limit_key": c.limit_key,
-            "at": where, "show_unit": c.show[0], "show_factor": c.show[1], "doc": c.doc}
+    rec = {"value": value, "limit": limit, "nominal_limit": float(nominal_limit), "kind": c.kind, "unit": c.unit,
+           "margin": margin, "relative_margin": rel, "satisfied": ok, "group": c.group, "limit_key": c.limit_key,
+           "at": where, "show_unit": c.show[0], "show_factor": c.show[1], "doc": c.doc}
+    if unchecked:
+        rec["unchecked"] = True
+    return rec
 
 
 def worst(c: Constraint, values) -> float:

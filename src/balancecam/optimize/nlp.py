@@ -335,6 +335,9 @@ class _Context:
     gear_ratio: float
     slacks: list = dataclasses.field(default_factory=list)
 
+    def __post_init__(self):
+        self.active = cons.enabled(self.lim)   # the registry rows this problem imposes
+
     @property
     def N(self) -> int:
         return self.theta.size
@@ -440,16 +443,18 @@ def _harmonic_amplitudes(coef, band_a, band_b) -> list:
 
 
 def _lift_coefficients(ctx: _Context):
-    """Step 1a (nodes family): the band-limited Fourier coefficients of the node interpolant, and their start."""
+    """Step 1a (nodes family): the band-limited Fourier coefficients of the node interpolant, their start,
+    the retained indices and the nodes' analysis matrix."""
     settings, env = ctx.settings, ctx.env
     band = _band(settings.nodes, env.max_harmonic)
     nodes0 = np.asarray(ctx.init.get("lift_nodes", np.zeros(settings.nodes)), dtype=float)
-    c0 = (LiftBasis(settings.nodes, ctx.theta).analysis @ nodes0)[band]
+    F = LiftBasis(settings.nodes, ctx.theta).analysis
+    c0 = (F @ nodes0)[band]
     c = ctx.B.var("lift_coefficients", band.size, -np.inf, np.inf, c0, REF["lift_m"])
-    return c, c0, band
+    return c, c0, band, F
 
 
-def _nodes_lift(ctx: _Context, x: dict, c, c0, band) -> LiftRows:
+def _nodes_lift(ctx: _Context, x: dict, c, c0, band, F) -> LiftRows:
     """Step 2 (nodes family): the lift smoothed by the box kernel of ``smoothing_window_deg``, on the grid.
 
     The lift and its derivatives on the grid are variables of their own tied
@@ -458,7 +463,6 @@ def _nodes_lift(ctx: _Context, x: dict, c, c0, band) -> LiftRows:
     settings, env, g = ctx.settings, ctx.env, ctx.gear_ratio
     K = settings.nodes // 2
     H = K if env.max_harmonic <= 0 else min(env.max_harmonic, K)
-    F = LiftBasis(settings.nodes, ctx.theta).analysis
     w_cam = x["smoothing_window_deg"] * (math.pi / 180.0) / g
     w0 = math.radians(ctx.init.get("smoothing_window_deg", ctx.variables["smoothing_window_deg"].value)) / g
     basis = LiftBasis(settings.nodes, ctx.theta / g + env.phase_rad)
@@ -466,8 +470,9 @@ def _nodes_lift(ctx: _Context, x: dict, c, c0, band) -> LiftRows:
     start = basis.evaluate(np.linalg.solve(F, full_coefficients(c0, settings.nodes, env.max_harmonic)), w0)
     E = [ca.DM(basis.synthesis(k)[:, band]) for k in range(3)]
     s, s_phi, s_phi2 = _grid_lift(ctx, [ca.mtimes(E[k], hc) for k in range(3)], start)
-    ia = [int(np.nonzero(band == n)[0][0]) for n in range(1, H + 1)]
-    ib = [(lambda hit: int(hit[0]) if hit.size else None)(np.nonzero(band == K + n)[0]) for n in range(1, H + 1)]
+    at = {int(j): i for i, j in enumerate(band)}   # position of a full-vector index in the band (b_K is absent)
+    ia = [at[n] for n in range(1, H + 1)]
+    ib = [at.get(K + n) for n in range(1, H + 1)]
     lift_zero = ca.mtimes(ca.DM(LiftBasis(settings.nodes, np.array([env.phase_rad])).synthesis(0)[:, band]), hc)
     return LiftRows(s, s_phi, s_phi2, start[0], _harmonic_amplitudes(hc, ia, ib), H, lift_zero, band, {})
 
@@ -621,7 +626,7 @@ def _operating_points(ctx: _Context, scenarios, lift: LiftRows, geo: dict, state
                       objective: str) -> _Operating:
     """Step 5: each operating point's periodic dynamics and its contact and self-locking rows."""
     B, env, N, h, g = ctx.B, ctx.env, ctx.N, ctx.h, ctx.gear_ratio
-    hw, active = env.hardware, cons.enabled(ctx.lim)
+    hw, active = env.hardware, ctx.active
     ops = _Operating([], [], [], [])
     dw_init = ctx.init.get("omega_dev_rad_s")
     for j, sc in enumerate(scenarios):
@@ -671,7 +676,7 @@ def _speed_range_loads(ctx: _Context, geo: dict, state_kw: dict) -> None:
     The cycle integrals (ISO 281 roller life, the bushes' mean p·v) are running sums.
     """
     B, env, N, h, g = ctx.B, ctx.env, ctx.N, ctx.h, ctx.gear_ratio
-    hw, active = env.hardware, cons.enabled(ctx.lim)
+    hw, active = env.hardware, ctx.active
     for i, w in enumerate(env.range_omega_rad_s):
         tag = f"@{w * 30 / math.pi:.0f}rpm"
         q = cons.state_quantities(geo, float(w), **state_kw)
@@ -717,7 +722,7 @@ def _design_rows(ctx: _Context, x: dict, lift: LiftRows, spring: dict, s_lo, s_h
         base_circle_radius_m=R0 + s_lo - env.roller_radius_m,
         hub_radius_m=0.5 * hw.bore_diameter_m + hw.keyway_depth_m, guide_overhang_m=env.guide_overhang_m,
         friction_loss_J=friction_loss, lift_at_crank_zero_m=lift.lift_zero, spring_mass_kg=spring["spring_mass"])
-    for cst in cons.enabled(lim):
+    for cst in ctx.active:
         if cst.where == "geometry":
             ctx.impose(cst, {**qd, **geo})
         elif cst.where == "design":
@@ -811,9 +816,9 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         x = {name: ctx.scalar(name) for name in SCALAR_VARIABLES}
         lift = _construction_lift(ctx, ref, x)
     else:
-        c, c0, band = _lift_coefficients(ctx)
+        c, c0, band, F = _lift_coefficients(ctx)
         x = {name: ctx.scalar(name) for name in SCALAR_VARIABLES}
-        lift = _nodes_lift(ctx, x, c, c0, band)
+        lift = _nodes_lift(ctx, x, c, c0, band, F)
     # 3–4. its range and the plate
     s_lo, s_hi = _lift_range(ctx, lift)
     spring = spring_quantities(x, env, nominal_d=variables["wire_diameter_m"].value)
