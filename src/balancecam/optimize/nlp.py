@@ -368,9 +368,15 @@ class _Context:
         self.B.con(name, expr)
 
     def impose(self, cst, q, tag=""):
-        """The registry constraint ``cst``'s rows on the quantities ``q``, its limit tightened."""
+        """The registry constraint ``cst``'s rows on the quantities ``q``, its limit tightened.
+
+        A numeric limit that is not finite — no limit (inf) or no published one
+        (a material table's nan) — is not imposed; the check reports it.
+        """
         # a parameter arrives tightened (PreparedNLP.solve: the numeric rule, as for a number)
         L = cons.limit_of(cst, q, self.lim, 0.0 if _limit_field(cst) in self.psyms else self.fraction)
+        if not isinstance(L, ca.SX) and not np.all(np.isfinite(np.asarray(L, dtype=float))):
+            return
         rows = cst.margin_rows(q, L)
         if cst.equality:
             self.B.con(cst.name + tag, rows, 0.0, 0.0)
@@ -694,9 +700,6 @@ def _speed_range_loads(ctx: _Context, geo: dict, state_kw: dict) -> None:
                 q[f"pv_{side}_Pa_m_s"] = total / N / (hw.rod_diameter_m * length)
         for cst in active:
             if cst.where in ("state", "operating", "cycle"):
-                L = cst.limit(q, ctx.lim)
-                if not isinstance(L, ca.SX) and not math.isfinite(float(L)):
-                    continue  # no limit (inf) or no published one (nan): reported by the check
                 ctx.impose(cst, q, tag)
 
 
