@@ -12,8 +12,8 @@ from balancecam.optimize.nlp import Envelope
 from balancecam.optimize.solve import envelope, solve_problem, with_overrides
 from balancecam.problem import problem_from_dict
 
-#: A measured rate far from Eq. 47's at the solved geometry (the thesis measured 24.2 kN/m on its
-#: spring, §4.3.1); the optimum's Eq. 47 rate is about 55 kN/m.
+#: A measured rate (the thesis measured 24.2 kN/m on its spring, §4.3.1); the test checks that it is
+#: far from Eq. 47's rate at the solved geometry.
 MEASURED_RATE = 30000.0
 
 
