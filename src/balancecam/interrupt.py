@@ -1,0 +1,120 @@
+"""Ctrl-C stops a run, wherever it is: in Python, inside IPOPT, or waiting for worker processes.
+
+CasADi checks for signals while IPOPT iterates and turns a ``KeyboardInterrupt``
+into a C++ ``KeyboardInterruptException``, which IPOPT reports as the status
+``NonIpopt_Exception_Thrown``: the Python caller sees a failed solve, not an
+interrupt, and goes on (a cold start, the next spring candidate) and finally
+writes its result. :func:`install` (called by the command line for the length
+of one run) puts a SIGINT handler in place that
+
+1. records the request (:func:`requested`, :func:`raise_if_requested`; the
+   output contract checks it before it puts a result in place),
+2. kills the run's worker processes (:func:`stop_workers`; the workers
+   themselves ignore SIGINT, see :func:`worker_init`, so a Ctrl-C at the
+   terminal, which reaches the whole process group, never prints their
+   tracebacks),
+3. raises ``KeyboardInterrupt`` (which aborts IPOPT through CasADi's own
+   check) and arms a one-shot profile hook that raises it again at the first
+   function call or return after the handler, i.e. where the C call that
+   swallowed it returns to Python.
+
+:func:`deferred` holds SIGINT back for the few system calls that put a result
+in place, so a Ctrl-C never lands between them.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import signal
+import sys
+import threading
+
+_STATE = {"installed": False, "previous": None, "requested": False, "held": None, "pid": None}
+
+
+def _main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()
+
+
+def install() -> None:
+    """Use :func:`_handler` for SIGINT until :func:`uninstall` (main thread only; otherwise nothing)."""
+    if not _main_thread() or _STATE["installed"]:
+        return
+    _STATE.update(installed=True, previous=signal.getsignal(signal.SIGINT), requested=False, pid=os.getpid())
+    signal.signal(signal.SIGINT, _handler)
+
+
+def uninstall() -> None:
+    """Restore the SIGINT handler that :func:`install` replaced and forget any request."""
+    if _STATE["installed"] and _main_thread():
+        signal.signal(signal.SIGINT, _STATE["previous"] or signal.default_int_handler)
+    _STATE.update(installed=False, previous=None, requested=False, held=None)
+
+
+def requested() -> bool:
+    """True once SIGINT arrived during this run (even if a library swallowed the exception)."""
+    return bool(_STATE["requested"])
+
+
+def raise_if_requested() -> None:
+    """``KeyboardInterrupt`` if SIGINT arrived during this run."""
+    if _STATE["requested"]:
+        raise KeyboardInterrupt
+
+
+def stop_workers() -> None:
+    """Kill this process's live ``multiprocessing`` children (the run's worker pool)."""
+    if _STATE["pid"] not in (None, os.getpid()):
+        return
+    for child in multiprocessing.active_children():
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            child.kill()
+
+
+def worker_init() -> None:
+    """Initializer of worker processes: ignore SIGINT (the parent stops them)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _arm(own_frame) -> None:
+    """Raise ``KeyboardInterrupt`` at the first profile event outside the handler's frame, once."""
+    previous = sys.getprofile()
+
+    def hook(frame, event, arg):
+        if frame is own_frame:
+            return
+        sys.setprofile(previous)
+        raise KeyboardInterrupt
+
+    sys.setprofile(hook)
+
+
+def _handler(signum, frame):
+    if _STATE["held"] is not None:  # inside :func:`deferred`
+        _STATE["held"].append(signum)
+        return
+    _STATE["requested"] = True
+    stop_workers()
+    _arm(sys._getframe())
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def deferred():
+    """Hold SIGINT back for the block (main thread with :func:`install`'s handler; otherwise nothing).
+
+    Yields the list of signals that arrived meanwhile; they are dropped: the
+    block is the last step of a run (a result put in place), so the run ends
+    as it would have a moment later.
+    """
+    if not (_STATE["installed"] and _main_thread() and signal.getsignal(signal.SIGINT) is _handler):
+        yield []
+        return
+    held = []
+    _STATE["held"] = held
+    try:
+        yield held
+    finally:
+        _STATE["held"] = None
