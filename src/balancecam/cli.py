@@ -4,7 +4,9 @@ Each sub-command lives in its own module under :mod:`balancecam.commands` and
 exposes ``register(subparsers)``; this module discovers them, so adding a
 command never touches this file. User errors (:class:`~balancecam.errors.UserError`,
 a bad option, an unreadable file, a full disk) print one line to stderr and
-exit with status 2, without a traceback.
+exit with status 2, without a traceback. Ctrl-C stops the run wherever it is
+(inside IPOPT too, see :mod:`balancecam.interrupt`), kills its worker
+processes, leaves ``--out`` as it was and exits with status 130.
 
 Every option declared ``type=float`` accepts finite numbers only (NaN and
 infinity are refused here, for every command); every command with ``--out``
@@ -20,7 +22,7 @@ import os
 import pkgutil
 import sys
 
-from . import __version__, commands, output
+from . import __version__, commands, interrupt, output
 from .errors import UserError
 
 
@@ -112,13 +114,32 @@ def _swapped(args) -> None:
                         f"(design.json inside).{order}")
 
 
+def _empty_out(args) -> None:
+    """``--out ''`` is a mistake, not a request for the default folder."""
+    out = getattr(args, "out", None)
+    if out is not None and not str(out).strip():
+        raise UserError("--out: empty path; name a folder (or leave --out out for the default)")
+
+
 def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("MPLBACKEND", "Agg")
+    interrupt.install()
+    try:
+        return _run(argv)
+    except KeyboardInterrupt:  # while the commands were imported or the arguments parsed
+        print("balancecam: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        interrupt.uninstall()
+
+
+def _run(argv) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     output.configure(command=args.command, force=getattr(args, "force", False), inputs=_inputs(parser, args),
                      argv=list(sys.argv[1:] if argv is None else argv))
     try:
+        _empty_out(args)
         _swapped(args)
         return int(args.func(args) or 0)
     except UserError as exc:
@@ -132,6 +153,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"balancecam {args.command}: error: out of memory; reduce the table size, nodes or resolution",
               file=sys.stderr)
         return 1
+    except RecursionError:  # a reader's nesting limit (5000 nested arrays in a TOML or JSON file)
+        print(f"balancecam {args.command}: error: an input is nested too deeply to be read (thousands of "
+              f"nested arrays or tables); check the files given", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"balancecam {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -96,13 +96,40 @@ TOLERANCE_RANGE_MM = (1e-4, 1.0)
 """Allowed outline tolerance [mm]: finer than 0.1 um never ends usefully, coarser than 1 mm is not a cam."""
 
 
-def check_cam_size(lift_m, base_radius, roller_radius, what="lift"):
-    """Refuse a lift or a cam size that can only be a unit error (see :data:`MAX_LIFT_M`)."""
+MIN_LIFT_RANGE_M = 1e-4
+"""A lift range (largest − smallest lift) below this [m] is refused: 0.1 mm is the width of a laser
+kerf, so such a cam is a circle to the cutter, and the usual cause is a unit slip (metres under a
+``lift_mm`` header: 6 mm read as 6 µm; a profile scaled by 1e-3)."""
+MIN_RADIUS_M = 1e-3
+"""A prime circle or roller radius below this [m] is refused as a unit slip (metres given to a
+``--...-mm`` option: 30 mm read as 30 µm); no plate cam or cam roller is that small."""
+
+
+def check_cam_size(lift_m, base_radius, roller_radius, what="lift", names=("cam.base_radius_m", "cam.roller_radius_m")):
+    """Refuse a lift or a cam size that can only be a unit error, in either direction.
+
+    Too large: a lift above :data:`MAX_LIFT_M` or a cam above :data:`MAX_CAM_RADIUS_M`
+    (millimetres read as metres). Too small: a lift range below
+    :data:`MIN_LIFT_RANGE_M` or a radius below :data:`MIN_RADIUS_M` (metres
+    read as millimetres, a profile scaled by 1e-3). Each message says which
+    unit the values look like; ``names`` are the keys or options the two radii
+    came from.
+    """
     lift_m = np.asarray(lift_m, dtype=float)
     big = float(np.max(np.abs(lift_m))) if lift_m.size else 0.0
     if big > MAX_LIFT_M:
         raise UserError(f"{what}: a lift of {big:g} m is more than {MAX_LIFT_M:g} m; are the values in "
                         f"millimetres? (name the column lift_mm)")
+    span = float(np.ptp(lift_m)) if lift_m.size else 0.0
+    if span < MIN_LIFT_RANGE_M:
+        raise UserError(f"{what}: the lift varies by only {span * 1e3:.3g} mm, less than "
+                        f"{MIN_LIFT_RANGE_M * 1e3:g} mm (a laser kerf): are metres under a lift_mm header, or is "
+                        f"the profile scaled by 1e-3? (lift_mm holds millimetres, lift_m metres)")
+    for name, r in zip(names, (base_radius, roller_radius)):
+        if r < MIN_RADIUS_M:
+            unit = "metres where millimetres are asked" if name.endswith("-mm") else "the wrong unit (it is in metres)"
+            raise UserError(f"{name}: {r * 1e3:.3g} mm is below {MIN_RADIUS_M * 1e3:g} mm, smaller than any plate cam "
+                            f"or roller; given in {unit}?")
     size = base_radius + big + roller_radius
     if size > MAX_CAM_RADIUS_M:
         raise UserError(f"{what}: base radius {base_radius:g} m + lift {big:g} m + roller {roller_radius:g} m "

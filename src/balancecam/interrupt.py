@@ -14,9 +14,9 @@ of one run) puts a SIGINT handler in place that
    terminal, which reaches the whole process group, never prints their
    tracebacks),
 3. raises ``KeyboardInterrupt`` (which aborts IPOPT through CasADi's own
-   check) and arms a one-shot profile hook that raises it again at the first
-   function call or return after the handler, i.e. where the C call that
-   swallowed it returns to Python.
+   check) and arms a profile hook that raises it again where CasADi's Python
+   wrapper returns to its caller (:func:`_hook`), so the interrupt reaches
+   the caller instead of a failed solve's fallback.
 
 :func:`deferred` holds SIGINT back for the few system calls that put a result
 in place, so a Ctrl-C never lands between them.
@@ -50,6 +50,8 @@ def uninstall() -> None:
     """Restore the SIGINT handler that :func:`install` replaced and forget any request."""
     if _STATE["installed"] and _main_thread():
         signal.signal(signal.SIGINT, _STATE["previous"] or signal.default_int_handler)
+        if sys.getprofile() is _hook:
+            sys.setprofile(None)
     _STATE.update(installed=False, previous=None, requested=False, held=None)
 
 
@@ -78,17 +80,22 @@ def worker_init() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _arm(own_frame) -> None:
-    """Raise ``KeyboardInterrupt`` at the first profile event outside the handler's frame, once."""
-    previous = sys.getprofile()
+def _in_casadi(frame, event, arg) -> bool:
+    if event == "return":
+        return str(frame.f_globals.get("__name__", "")).startswith("casadi")
+    return event == "c_return" and str(getattr(arg, "__module__", "")).startswith("casadi")
 
-    def hook(frame, event, arg):
-        if frame is own_frame:
-            return
-        sys.setprofile(previous)
+
+def _hook(frame, event, arg):
+    """Profile hook armed by the handler: ``KeyboardInterrupt`` where CasADi returns to its caller.
+
+    CasADi swallows the interrupt inside its C++ call; the first return from
+    one of its Python wrappers (or a later call into it) after the handler is
+    where the caller would go on as if a solve had merely failed. CPython
+    removes a profile hook that raises, so it fires once.
+    """
+    if _in_casadi(frame, event, arg):
         raise KeyboardInterrupt
-
-    sys.setprofile(hook)
 
 
 def _handler(signum, frame):
@@ -97,7 +104,7 @@ def _handler(signum, frame):
         return
     _STATE["requested"] = True
     stop_workers()
-    _arm(sys._getframe())
+    sys.setprofile(_hook)
     raise KeyboardInterrupt
 
 

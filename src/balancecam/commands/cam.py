@@ -175,6 +175,11 @@ def run(args):
         v = getattr(args, name)
         if v is not None and not (math.isfinite(v) and v >= 0):
             raise UserError(f"--{name.replace('_', '-')}: must be >= 0, got {v:g}")
+    for name in ("roller_radius_mm", "base_circle_mm", "prime_circle_mm"):
+        v = getattr(args, name)
+        if v is not None and v < export.MIN_RADIUS_M * 1e3:
+            raise UserError(f"--{name.replace('_', '-')}: {v:g} mm is below {export.MIN_RADIUS_M * 1e3:g} mm, "
+                            f"smaller than any plate cam or roller; given in metres? (the option is in millimetres)")
     if not (math.isfinite(args.max_pressure_angle_deg) and 0 < args.max_pressure_angle_deg < 90):
         raise UserError(f"--max-pressure-angle-deg: must be between 0 and 90, got {args.max_pressure_angle_deg}")
     if not 0.1 <= args.gear_ratio <= 100:
@@ -201,8 +206,13 @@ def run(args):
         r0 = args.prime_circle_mm * 1e-3
     if not abs(e) < r0:
         raise UserError(f"--offset-mm: |{args.offset_mm}| must be below the prime circle {r0 * 1e3:g} mm")
-    export.check_cam_size(s, r0, rr, "LIFT.csv")
+    export.check_cam_size(s, r0, rr, "LIFT.csv", names=(size_flag, "--roller-radius-mm"))
     chk = cam.profile_check(lift, r0, rr, e, g)
+    if chk["min_pitch_radius_m"] <= rr:
+        raise UserError(f"--roller-radius-mm: a {args.roller_radius_mm:g} mm roller does not fit inside the smallest "
+                        f"pitch radius {chk['min_pitch_radius_m'] * 1e3:.3g} mm (prime circle {r0 * 1e3:g} mm and the "
+                        f"lowest lift): the cam surface would pass through its centre; give a larger prime circle "
+                        f"or a smaller roller")
     if chk["min_along_axis_m"] <= 0:
         raise UserError(f"lift table: lift {chk['lift_min_m'] * 1e3:.3f} mm takes the roller centre through the "
                         f"cam centre with prime circle {r0 * 1e3:g} mm")

@@ -30,6 +30,7 @@ import time
 import numpy as np
 
 from ..errors import UserError
+from ..interrupt import worker_init
 from ..problem import problem_from_payload, problem_payload
 from .solve import design_variables, neighbour_start, solve_problem
 
@@ -263,7 +264,8 @@ def discrete_search(problem, outcome, *, workers: int = 1, progress: bool = True
             report(i, solve_candidate(problem, d, na, init))
     else:
         payload = problem_payload(problem)
-        with cf.ProcessPoolExecutor(max_workers=k, mp_context=multiprocessing.get_context("spawn")) as pool:
+        with cf.ProcessPoolExecutor(max_workers=k, mp_context=multiprocessing.get_context("spawn"),
+                                    initializer=worker_init) as pool:  # SIGINT: the parent stops them
             futures = {pool.submit(solve_candidate, payload, d, na, init): i for i, (d, na) in enumerate(pairs)}
             for fut in cf.as_completed(futures):
                 report(futures[fut], fut.result())

@@ -43,6 +43,7 @@ import time
 import numpy as np
 
 from ..errors import UserError
+from ..interrupt import worker_init
 from ..pipeline import solve_and_record
 from ..problem import problem_from_payload, problem_payload
 from .front import (OBJECTIVES, Objective, dominated_mask, epsilon_levels, get_objective, knee_index,
@@ -207,7 +208,8 @@ def _executor(workers: int, scheduler: str | None):
     k = workers or 2
     if k == 1:
         return None, 1, lambda: None
-    pool = cf.ProcessPoolExecutor(max_workers=k, mp_context=multiprocessing.get_context("spawn"))
+    pool = cf.ProcessPoolExecutor(max_workers=k, mp_context=multiprocessing.get_context("spawn"),
+                                  initializer=worker_init)  # SIGINT: the parent stops the workers
     return pool, k, lambda: pool.shutdown(wait=True, cancel_futures=True)
 
 
