@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from . import spring as sp
 from ._plotting import pyplot
 from .bench import phase_sensitivity
 from .errors import UserError
@@ -192,10 +193,14 @@ def _reject_constant(name):
 def read_design_json(folder) -> dict:
     """``design.json`` of a design folder, checked before anything is computed from it.
 
-    Checks: a UTF-8 JSON object (no NaN/Infinity literals), ``cam`` and
-    ``spring`` (when present) objects whose size keys (``*_m``, ``*_N``,
-    ``*_deg``, ...) are finite numbers or null, the radii, gear ratio and
-    spring sizes positive and no length above :data:`MAX_LENGTH_M`.
+    Checks: a UTF-8 JSON object (no NaN/Infinity literals) of at most
+    :data:`MAX_DESIGN_JSON_BYTES` (read no further), ``cam`` and ``spring``
+    (when present) objects whose size keys (``*_m``, ``*_N``, ``*_deg``, ...)
+    are finite numbers or null, the radii, gear ratio and spring sizes
+    positive and no length above :data:`MAX_LENGTH_M`; a spring whose wire is
+    thinner than its mean diameter, and whose recorded Eq. 47 rate still is
+    that of its wire, coils and material (:func:`_check_spring`: an edited wire
+    leaves every spring figure stale).
 
     Raises
     ------
@@ -205,9 +210,10 @@ def read_design_json(folder) -> dict:
     path = Path(folder) / "design.json"
     if not path.is_file():
         raise UserError(f"{folder}: no design.json (a folder written by balancecam solve, design-seed or pareto)")
-    raw = path.read_bytes()
+    with open(path, "rb") as fh:
+        raw = fh.read(MAX_DESIGN_JSON_BYTES + 1)
     if len(raw) > MAX_DESIGN_JSON_BYTES:
-        raise UserError(f"{path}: {len(raw)} bytes, more than a design.json can be ({MAX_DESIGN_JSON_BYTES})")
+        raise UserError(f"{path}: more than {MAX_DESIGN_JSON_BYTES} bytes, more than a design.json can be")
     try:
         record = json.loads(raw.decode("utf-8-sig"), parse_constant=_reject_constant)
     except UnicodeDecodeError:
@@ -239,6 +245,7 @@ def read_design_json(folder) -> dict:
     for name in ("variables", "metrics", "constraints"):
         if record.get(name) is not None and not isinstance(record[name], dict):
             raise UserError(f"{path}: {name}: must be an object, not a {type(record[name]).__name__}")
+    _check_spring(record.get("spring"), path)
     nodes = (record.get("variables") or {}).get("lift_nodes_m")
     if nodes is not None:
         if not isinstance(nodes, list) or not 4 <= len(nodes) <= 100_000 or \
@@ -247,3 +254,67 @@ def read_design_json(folder) -> dict:
         if max(abs(v) for v in nodes) > 0.5:
             raise UserError(f"{path}: variables.lift_nodes_m: a lift above 0.5 m; values are in metres")
     return record
+
+
+RATE_RTOL = 1e-6
+"""Relative difference above which a recorded Eq. 47 rate is not that of the recorded spring sizes."""
+
+
+def _check_spring(spring: dict | None, path) -> None:
+    """Refuse a spring section that cannot be a spring or whose figures no longer belong to its sizes.
+
+    d must be below D (spring index C = D/d > 1; the record's index checks
+    were computed for other sizes otherwise). ``rate_from_geometry_N_per_m``
+    is Eq. 47, k = G d⁴ / (8 D³ N_a) with the material's G, at the time the
+    record was written; a wire diameter, mean diameter or coil count edited
+    since gives another k, and every rate, stress and check of the record
+    (and ``spring.txt``) would describe the old spring.
+    """
+    if not isinstance(spring, dict):
+        return
+    d, D, na = (spring.get(k) for k in ("wire_diameter_m", "mean_diameter_m", "active_coils"))
+    if isinstance(d, (int, float)) and isinstance(D, (int, float)) and not D > d:
+        raise UserError(f"{path}: spring.wire_diameter_m {d:g} must be below spring.mean_diameter_m {D:g} "
+                        f"(spring index D/d above 1); the spring section was edited or is not a spring")
+    k = spring.get("rate_from_geometry_N_per_m")
+    mat = sp.MATERIALS.get(spring.get("material")) if isinstance(spring.get("material"), str) else None
+    if mat is None or not all(isinstance(v, (int, float)) and v > 0 for v in (d, D, na, k)):
+        return
+    k47 = float(sp.rate(d, D, na, mat.shear_modulus_Pa))
+    if not math.isclose(k, k47, rel_tol=RATE_RTOL):
+        raise UserError(f"{path}: spring.rate_from_geometry_N_per_m {k:.6g} N/m is not Eq. 47's {k47:.6g} N/m for "
+                        f"its wire_diameter_m, mean_diameter_m, active_coils and {mat.key}: the sizes were edited "
+                        f"after the design was computed, so its rates, stresses and checks are stale; run solve or "
+                        f"design-seed again")
+
+
+#: Record statuses of a design folder (``design.json["status"]``).
+STATUSES = ("optimal", "evaluated", "infeasible", "failed")
+
+
+def check_reportable(record: dict, path) -> None:
+    """Refuse a design record a report would turn into an empty page.
+
+    Every record names its ``problem`` and a ``status`` of :data:`STATUSES`;
+    one with a design (``optimal``, ``evaluated``) has non-empty ``metrics``,
+    ``constraints``, ``cam`` and ``spring`` objects.
+
+    Raises
+    ------
+    UserError
+        Naming the file and the missing key.
+    """
+    status = record.get("status")
+    if status not in STATUSES:
+        raise UserError(f"{path}: status: {status!r} is not one of {', '.join(STATUSES)}; not a design record")
+    for key in ("metrics", "constraints", "cam", "spring", "variables", "solver"):
+        if record.get(key) is not None and not isinstance(record[key], dict):
+            raise UserError(f"{path}: {key}: must be an object")
+    if not isinstance(record.get("problem"), str) or not record["problem"]:
+        raise UserError(f"{path}: problem: missing; not a design record written by balancecam")
+    if status in ("optimal", "evaluated"):
+        for key in ("metrics", "constraints", "cam", "spring"):
+            if not isinstance(record.get(key), dict) or not record[key]:
+                raise UserError(f"{path}: {key}: missing or empty in a record with status {status!r}; "
+                                f"not a design record balancecam can report")
+

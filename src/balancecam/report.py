@@ -15,16 +15,20 @@ from __future__ import annotations
 
 import base64
 import html as _html
-import json
 import math
+import os
 import re
+import shutil
+import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ._plotting import pyplot
 from .errors import ProblemError, UserError
+from .output import result_dir
 from .problem import load_problem
+from .record import check_reportable, read_design_json
 
 # (key, label, scale, unit) for the spring table; scale turns SI into the shown unit
 SPRING_ROWS = (
@@ -525,8 +529,84 @@ def render_html(blocks, folder: Path) -> str:
     return "\n".join(out) + "\n"
 
 
+REPORT_FILES = ("report.md", "report.html", "spring_range.png")
+"""What :func:`write_report` writes into a design folder."""
+
+
+def _inside(folder: Path, name: str) -> Path | None:
+    """``folder/name`` if it is a regular file that is in the folder (a link resolving outside is not)."""
+    p = folder / name
+    try:
+        if not p.is_file():
+            return None
+        real, base = Path(os.path.realpath(p)), Path(os.path.realpath(folder))
+    except OSError:
+        return None
+    return p if base in real.parents else None
+
+
+def _replace(path: Path, write) -> None:
+    """Remove what is at ``path`` (a link is removed, never written through), then ``write(path)``."""
+    if path.is_symlink() or path.exists():
+        path.unlink()
+    write(path)
+
+
+def report_targets(folder) -> list[Path]:
+    """The design folders a report covers: ``folder`` itself, or every ``points/NN/`` of a Pareto folder.
+
+    Links are not followed: a ``points`` entry that is a link is not a target.
+
+    Raises
+    ------
+    UserError
+        ``folder`` is no folder, or neither a design folder (``design.json``)
+        nor a Pareto folder (``pareto.csv``).
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise UserError(f"{folder}: no such folder")
+    if os.path.lexists(folder / "design.json"):
+        return [folder]
+    if (folder / "pareto.csv").is_file():
+        points = folder / "points"
+        if points.is_symlink() or not points.is_dir():
+            return []
+        return sorted(d for d in points.iterdir()
+                      if not d.is_symlink() and d.is_dir() and os.path.lexists(d / "design.json"))
+    raise UserError(f"{folder}: neither a design folder (design.json) nor a pareto folder (pareto.csv)")
+
+
+def read_report_record(folder) -> dict:
+    """``design.json`` of ``folder`` as the report reads it: inside the folder, validated, reportable.
+
+    Raises
+    ------
+    UserError
+        No ``design.json``, one that is a link out of the folder, one
+        :func:`balancecam.record.read_design_json` refuses, or one with
+        nothing to report (:func:`balancecam.record.check_reportable`).
+    """
+    folder = Path(folder)
+    path = folder / "design.json"
+    if not os.path.lexists(path):
+        raise UserError(f"{folder}: no design.json (not a design folder)")
+    if _inside(folder, "design.json") is None:
+        raise UserError(f"{path}: a link out of the folder or not a regular file; not followed")
+    record = read_design_json(folder)
+    check_reportable(record, path)
+    return record
+
+
 def write_report(folder, *, html: bool = True) -> list[str]:
-    """Write ``report.md`` (and ``report.html``) into a design folder.
+    """Write ``report.md`` (and ``report.html``) into a design folder being written.
+
+    Call it on the folder a run is writing (inside
+    :func:`balancecam.output.result_dir`); :func:`update_report` rewrites the
+    report of a finished folder atomically. ``design.json`` is validated
+    first (:func:`read_report_record`); what is at a report file's name is
+    removed, not written through (a link stays where it points, untouched);
+    only plots that are regular files inside the folder are embedded.
 
     Parameters
     ----------
@@ -542,20 +622,49 @@ def write_report(folder, *, html: bool = True) -> list[str]:
         The files written (``spring_range.png`` when the spring data allow it).
     """
     folder = Path(folder)
-    path = folder / "design.json"
-    if not path.is_file():
-        raise UserError(f"{folder}: no design.json (not a design folder)")
-    try:
-        record = json.loads(path.read_text())
-    except json.JSONDecodeError as exc:
-        raise UserError(f"{path}: not valid JSON: {exc}") from None
+    record = read_report_record(folder)
     files = []
-    if record.get("spring") and spring_range_plot(record["spring"], folder / "spring_range.png"):
-        files.append("spring_range.png")
-    blocks = report_blocks(record, folder)
-    (folder / "report.md").write_text(render_markdown(blocks))
-    files.append("report.md")
-    if html:
-        (folder / "report.html").write_text(render_html(blocks, folder))
-        files.append("report.html")
+    if record.get("spring"):
+        plot = folder / "spring_range.png"
+        drawn = []
+        _replace(plot, lambda q: drawn.append(spring_range_plot(record["spring"], q)))
+        if drawn[0]:
+            files.append("spring_range.png")
+    with tempfile.TemporaryDirectory(prefix="balancecam-report-") as view:
+        # the plots the report may embed, as regular files of the folder (never through a link)
+        for e in os.scandir(folder):
+            if e.name.endswith((".png", ".pdf")) and _inside(folder, e.name) is not None:
+                shutil.copyfile(e.path, os.path.join(view, e.name))
+        blocks = report_blocks(record, Path(view))
+        _replace(folder / "report.md", lambda q: q.write_text(render_markdown(blocks)))
+        files.append("report.md")
+        if html:
+            _replace(folder / "report.html", lambda q: q.write_text(render_html(blocks, Path(view))))
+            files.append("report.html")
     return files
+
+
+def update_report(folder, *, html: bool = True) -> list[tuple[Path, list[str]]]:
+    """Rewrite the report of a finished design folder, or of every point of a Pareto folder, as one unit.
+
+    Every ``design.json`` is checked before anything is written; the folder
+    is then rewritten through :func:`balancecam.output.result_dir` with
+    ``rewrite=True`` (a copy gets the reports, and replaces the folder in one
+    rename): a full disk, a bad point or Ctrl-C leaves every file as it was,
+    and files the report does not write are kept byte for byte.
+
+    Returns
+    -------
+    list of (pathlib.Path, list of str)
+        Each design folder and the files written into it.
+    """
+    folder = Path(folder)
+    targets = report_targets(folder)
+    for d in targets:
+        read_report_record(d)
+    done = []
+    with result_dir(folder, rewrite=True) as tmp:
+        for d in targets:
+            rel = d.relative_to(folder)
+            done.append((d, write_report(tmp / rel, html=html)))
+    return done

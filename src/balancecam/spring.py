@@ -1254,6 +1254,13 @@ def surge_margin(wire_diameter, mean_diameter, active_coils, shear_modulus, dens
 # A concrete spring and its report
 # ---------------------------------------------------------------------------
 
+GEOMETRY_SIZE_RANGE_M = (1e-6, 10.0)
+"""Wire diameter, mean diameter and free length a :class:`SpringGeometry` accepts [m]: outside it the
+number is a unit error (and the rate's d⁴/D³ overflows or divides by zero before 1e±300)."""
+MAX_ACTIVE_COILS = 10_000.0
+"""Most active coils a :class:`SpringGeometry` accepts [-]."""
+
+
 @dataclasses.dataclass(frozen=True)
 class SpringGeometry:
     """A concrete helical compression spring (numeric values, SI).
@@ -1297,6 +1304,13 @@ class SpringGeometry:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
                 raise UserError(f"{name} must be a positive number, got {v!r}")
             object.__setattr__(self, name, float(v))
+        lo, hi = GEOMETRY_SIZE_RANGE_M
+        for name in ("wire_diameter_m", "mean_diameter_m", "free_length_m"):
+            v = getattr(self, name)
+            if not lo <= v <= hi:
+                raise UserError(f"{name} = {v:g} m is outside {lo:g} to {hi:g} m: a unit error? (sizes are in metres)")
+        if self.active_coils > MAX_ACTIVE_COILS:
+            raise UserError(f"active_coils = {self.active_coils:g} is more than {MAX_ACTIVE_COILS:g}")
         if self.spring_index <= 1.0:
             raise UserError(
                 f"spring index C = D/d = {self.spring_index:.3g} must be above 1 "

@@ -5,8 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import UserError
-from ..record import read_design_json
-from ..report import write_report
+from ..report import update_report
 
 
 def register(subparsers):
@@ -17,32 +16,20 @@ def register(subparsers):
                     "the problem, the spring and cam, every constraint with value, limit, margin and status, "
                     "stock vs balanced speed and torque, the cam coloured by pressure angle, the spring's "
                     "working range (spring_range.png), the lower bound and the verification figures. "
-                    "With a pareto folder (pareto.csv), every points/NN/ folder is reported.")
+                    "With a pareto folder (pareto.csv), every points/NN/ folder is reported. The folder is "
+                    "rewritten as one unit (a copy with the new reports replaces it), so a failure leaves it as "
+                    "it was; design.json is validated first and links are never followed.")
     p.add_argument("design_dir", metavar="DESIGN_DIR", help="design folder (design.json) or pareto folder")
     p.add_argument("--no-html", action="store_true", help="only report.md")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    folder = Path(args.design_dir)
-    if not folder.is_dir():
-        raise UserError(f"{folder}: no such folder")
-    if (folder / "design.json").is_file():
-        targets = [folder]
-    elif (folder / "pareto.csv").is_file():
-        targets = sorted(d for d in (folder / "points").glob("*") if (d / "design.json").is_file())
-    else:
-        raise UserError(f"{folder}: neither a design folder (design.json) nor a pareto folder (pareto.csv)")
-    for d in targets:  # every record checked before any report is written
-        record = read_design_json(d)
-        for key in ("metrics", "constraints", "cam", "spring", "variables", "solver"):
-            if record.get(key) is not None and not isinstance(record[key], dict):
-                raise UserError(f"{d / 'design.json'}: {key}: must be an object")
-    for d in targets:
-        try:
-            files = write_report(d, html=not args.no_html)
-        except (KeyError, TypeError, AttributeError, IndexError) as exc:
-            raise UserError(f"{d / 'design.json'}: not a design record balancecam can report "
-                            f"({type(exc).__name__}: {exc})") from None
+    try:
+        done = update_report(Path(args.design_dir), html=not args.no_html)
+    except (KeyError, TypeError, AttributeError, IndexError) as exc:
+        raise UserError(f"{args.design_dir}: holds a design record balancecam cannot report "
+                        f"({type(exc).__name__}: {exc})") from None
+    for d, files in done:
         print(f"wrote {', '.join(str(d / f) for f in files)}")
     return 0

@@ -21,6 +21,14 @@ from ..errors import UserError
 
 MM = 1e-3
 GPA = 1e9
+MIN_ACTIVE_COILS = 1.0
+"""Fewest active coils accepted: below one turn there is no helix to compute."""
+MAX_FORCE_N = 1e9
+"""Largest working force accepted [N] (100 000 t): beyond it a number is a typo, and the stresses overflow."""
+MODULUS_RANGE_GPA = (1.0, 1000.0)
+"""Shear and Young's moduli accepted [GPa] (rubber to diamond)."""
+DENSITY_RANGE_KG_M3 = (100.0, 30_000.0)
+"""Wire densities accepted [kg/m³]."""
 
 
 def register(subparsers):
@@ -107,6 +115,16 @@ def _positive(name: str, value):
     return value
 
 
+def _size_mm(name: str, value):
+    """A length option [mm] within the spring model's size range (spring.GEOMETRY_SIZE_RANGE_M)."""
+    if value is None:
+        return None
+    lo, hi = (x / MM for x in spring.GEOMETRY_SIZE_RANGE_M)
+    if math.isfinite(value) and value != 0 and not lo <= abs(value) <= hi:
+        raise UserError(f"--{name} {value:g} mm: allowed {lo:g} to {hi:g} mm (the option is in millimetres)")
+    return value
+
+
 def _nonnegative(name: str, value):
     if value is None:
         return None
@@ -124,6 +142,9 @@ def _material(args) -> spring.SpringMaterial:
         v = getattr(args, opt)
         if v is not None:
             _positive(opt.replace("_", "-"), v)
+            lo, hi = DENSITY_RANGE_KG_M3 if opt == "density_kg_m3" else MODULUS_RANGE_GPA
+            if not lo <= v <= hi:
+                raise UserError(f"--{opt.replace('_', '-')} {v:g}: allowed {lo:g} to {hi:g} {unit}")
             changes[field] = v * scale
             notes.append(f"{field.split('_Pa')[0].split('_kg')[0]} {v:g} {unit} given by --{opt.replace('_', '-')}")
     if not changes:
@@ -139,6 +160,8 @@ def _geometry(args) -> spring.SpringGeometry:
     if args.end_support not in spring.END_SUPPORTS:
         raise UserError(f"--end-support: unknown end support {args.end_support!r}; known: "
                         f"{', '.join(spring.END_SUPPORTS)}")
+    for name in ("wire_diameter_mm", "mean_diameter_mm", "outer_diameter_mm", "free_length_mm"):
+        _size_mm(name.replace("_", "-"), getattr(args, name))
     d = _positive("wire-diameter-mm", _required("wire-diameter-mm", args.wire_diameter_mm)) * MM
     if args.mean_diameter_mm is None and args.outer_diameter_mm is None:
         raise UserError("missing coil diameter: give --mean-diameter-mm or --outer-diameter-mm")
@@ -150,6 +173,9 @@ def _geometry(args) -> spring.SpringGeometry:
         raise UserError(f"spring index C = D/d = {D / d:.3g} must be above 1 "
                         f"(mean diameter {D / MM:g} mm, wire {d / MM:g} mm)")
     na = _positive("active-coils", _required("active-coils", args.active_coils))
+    if na < MIN_ACTIVE_COILS:
+        raise UserError(f"--active-coils {na:g}: a helical spring has at least {MIN_ACTIVE_COILS:g} active coil "
+                        f"(Shigley recommends 3 to 15)")
     L0 = _positive("free-length-mm", _required("free-length-mm", args.free_length_mm)) * MM
     return spring.SpringGeometry(mat, args.ends, d, D, na, L0, args.end_support)
 
@@ -170,6 +196,10 @@ def _flag(dest):
 
 def _range(args, geometry) -> tuple[dict, str]:
     """The working range as spring_report's deflections [m] (and how it was given)."""
+    for keys in _WAYS.values():
+        for key in keys:
+            if key.endswith("_mm"):
+                _size_mm(key.replace("_", "-"), getattr(args, key))
     given = {way: [getattr(args, k) for k in keys] for way, keys in _WAYS.items()}
     used = [way for way, vals in given.items() if any(v is not None for v in vals)]
     if not used:
@@ -183,6 +213,10 @@ def _range(args, geometry) -> tuple[dict, str]:
     vals = given[way]
     if any(v is None for v in vals):
         raise UserError(f"{' and '.join(_flag(k) for k in _WAYS[way])} must be given together")
+    for key in ("min_force_n", "max_force_n", "force_n"):
+        v = getattr(args, key)
+        if v is not None and abs(v) > MAX_FORCE_N:
+            raise UserError(f"{_flag(key)} {v:g} N: more than {MAX_FORCE_N:g} N")
     k = geometry.rate_N_per_m
     L0 = geometry.free_length_m
     if way == "forces":
