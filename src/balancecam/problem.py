@@ -99,6 +99,7 @@ def problem_from_dict(data: dict, *, name: str = "problem", path: Path | None = 
         raise ProblemError(unknown[0], "unknown top-level key; allowed: "
                            + ", ".join(sorted(header_keys | set(sections))))
     header = from_table(_Header, {k: v for k, v in data.items() if k in header_keys})
+    check_name(header.name or name)
     parsed = {}
     for key, (cls, required) in sections.items():
         if key in data:
@@ -115,6 +116,26 @@ def problem_from_dict(data: dict, *, name: str = "problem", path: Path | None = 
         warn(message)
     schema.PENDING_WARNINGS.clear()
     return problem
+
+
+def check_name(name: str, key: str = "name") -> str:
+    """A problem name that is one folder name (the default ``--out`` is ``results/<name>/``).
+
+    Raises
+    ------
+    ProblemError
+        A name with a path separator, ``.`` or ``..``, a control character,
+        or more than 255 bytes: it would write outside
+        ``results/`` (``../../escape``, an absolute path) or not at all.
+    """
+    bad = next((c for c in name if c in "/\\" or ord(c) < 32 or ord(c) == 127), None)
+    if not name.strip() or bad is not None or name.strip() in (".", "..") or \
+            len(name.encode("utf-8", "surrogateescape")) > 255:
+        why = (f"holds {bad!r}" if bad is not None else "is a path" if name.strip() in (".", "..")
+               else "is empty" if not name.strip() else "is longer than 255 bytes")
+        raise ProblemError(key, f"{name[:60]!r} {why}; the name is one folder name (results/<name>/): letters, "
+                                f"digits, spaces, - _ and dots, no / or \\, not . or ..")
+    return name
 
 
 MAX_PROBLEM_BYTES = 1 << 20
@@ -145,9 +166,14 @@ def load_problem(path: str | Path) -> Problem:
     path = Path(path)
     if not path.is_file():
         raise UserError(f"{path}: no such problem file")
-    raw = path.read_bytes()
+    size = path.stat().st_size
+    if size > MAX_PROBLEM_BYTES:  # checked before reading: a 10 GB file is not read whole to be refused
+        raise UserError(f"{path}: {size} bytes; a problem file is at most {MAX_PROBLEM_BYTES} bytes of TOML")
+    with open(path, "rb") as fh:
+        raw = fh.read(MAX_PROBLEM_BYTES + 1)
     if len(raw) > MAX_PROBLEM_BYTES:
-        raise UserError(f"{path}: {len(raw)} bytes; a problem file is at most {MAX_PROBLEM_BYTES} bytes of TOML")
+        raise UserError(f"{path}: more than {MAX_PROBLEM_BYTES} bytes; a problem file is at most "
+                        f"{MAX_PROBLEM_BYTES} bytes of TOML")
     if b"\x00" in raw:
         raise UserError(f"{path}: a binary file, not a TOML problem file")
     try:
@@ -158,6 +184,8 @@ def load_problem(path: str | Path) -> Problem:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise UserError(f"{path}: not valid TOML: {' '.join(str(exc).split())}") from None
+    except RecursionError:
+        raise UserError(f"{path}: not a problem file: arrays or tables nested thousands deep") from None
     try:
         return problem_from_dict(data, name=path.stem, path=path.resolve())
     except ProblemError as exc:

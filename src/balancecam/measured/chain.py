@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import UserError
+from ..errors import UserError, warn
 from .crossings import schmitt_crossings
 from .phase import CYCLE_DEG, CYCLE_PHASE_METHODS, cycle_shift, reference_pulses
 from .profiles import average_runs, run_profile, speed_statistics
@@ -110,6 +112,7 @@ def process_record(record: ScopeRecord, teeth, *, missing_teeth=0, channel=None,
         if np.any(np.abs(phase) > 0.5 * 360.0 / teeth + 1e-9):
             raise UserError(f"{label}: reference pulses are not 720° apart by tooth count "
                             f"(found offsets {np.round(phase, 1).tolist()}°): wrong --teeth?")
+    check_sample_rate(te, float(np.median(np.diff(t))), teeth, label)
     a_rel, w = edge_speeds(te)
     pitch = 360.0 / teeth
     grid_step = (pitch / 2 if edges == "both" else pitch) if grid_deg is None else float(grid_deg)
@@ -127,6 +130,68 @@ def process_record(record: ScopeRecord, teeth, *, missing_teeth=0, channel=None,
                  "complete_cycles": int(prof.passes.shape[0]),
                  "revolutions": float((a_rel[-1] - a_rel[0]) / 360.0)}
     return prof, grid, grid_step
+
+
+MIN_SAMPLES_PER_TOOTH = 4.0
+"""Fewest samples per tooth period (median over a record) accepted [-].
+
+The crossing times are interpolated between samples, so their error grows with
+the sample interval against the tooth period. Measured on the shipped example
+(ten VR records of a 36-1 wheel at 1500 rpm, scripts/regenerate_measured_example.py
+settings, resampled at 2.5 to 50 kSa/s; truth 7.14 N m): the torque std reads
+8.63 N m (+21 %) at 2.8 samples per tooth, 7.98 (+12 %) at 3.3, 7.71 (+8 %) at
+3.9, 7.54 (+6 %) at 4.4, 7.19 (+0.7 %) at 5.6 and within 1.6 % from 7.8 up.
+Single-source (this model's synthetic records), not a published limit."""
+WARN_SAMPLES_PER_TOOTH = 8.0
+"""Below this many samples per tooth period a record is read with a warning (see above)."""
+
+
+def check_sample_rate(edges, sample_interval_s, teeth, label=""):
+    """Refuse (or warn on) a record sampled too slowly for its tooth spacing.
+
+    Parameters
+    ----------
+    edges : ToothEdges
+        The record's tooth crossings (:func:`balancecam.measured.teeth.tooth_edges`).
+    sample_interval_s : float
+        [s].
+    teeth : int
+        Tooth positions on the wheel [-].
+    label : str
+        The file, for the message.
+
+    Returns
+    -------
+    float
+        Samples per tooth period (the median over the record) [-].
+
+    Notes
+    -----
+    The tooth period of each primary interval is its duration divided by the
+    pitches it spans (the gap spans ``missing_teeth + 1``); their median over
+    the sample interval is compared with :data:`MIN_SAMPLES_PER_TOOTH`
+    (refused) and :data:`WARN_SAMPLES_PER_TOOTH` (a warning), the figures
+    those limits were measured with.
+    """
+    t, a = np.asarray(edges.time_s[0], float), np.asarray(edges.angle_deg[0], float)
+    if t.size < 2 or not sample_interval_s > 0:
+        return math.inf
+    pitches = np.diff(a) / (360.0 / teeth)
+    ok = pitches > 0.5
+    if not ok.any():
+        return math.inf
+    period = float(np.median(np.diff(t)[ok] / pitches[ok]))
+    n = period / sample_interval_s
+    rate = 1.0 / sample_interval_s
+    if n < MIN_SAMPLES_PER_TOOTH:
+        raise UserError(f"{label}: sampled at {rate:.4g} Sa/s, {n:.2g} samples per tooth period "
+                        f"({period * 1e6:.0f} us); at least {MIN_SAMPLES_PER_TOOTH:g} are needed (the torque "
+                        f"is then off by more than 8 %): record at {WARN_SAMPLES_PER_TOOTH / period:.3g} Sa/s or more")
+    if n < WARN_SAMPLES_PER_TOOTH:
+        warn(f"{label}: sampled at {rate:.4g} Sa/s, {n:.2g} samples per tooth period; below "
+             f"{WARN_SAMPLES_PER_TOOTH:g} the torque std may be a few per cent high "
+             f"(record at {WARN_SAMPLES_PER_TOOTH / period:.3g} Sa/s or more)")
+    return n
 
 
 def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, reference_channel=None,
@@ -190,6 +255,7 @@ def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, refer
         raise UserError(f"--smooth-points {smooth_points}: must be >= 1")
     if not paths:
         raise UserError("no signal files given")
+    _distinct(paths)
     runs, grid, step = [], None, None
     for p in paths:
         rec = p if isinstance(p, ScopeRecord) else read_scope_csv(p)
@@ -249,3 +315,21 @@ def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, refer
                    "raw_amplitude_Nm": float(np.ptp(torque_raw))},
     }
     return MeasureResult(grid, mean, std, torque, torque_raw, runs, summary)
+
+
+def _distinct(paths) -> None:
+    """Refuse a record given twice (by another path, a link or a hard link): it would count as two runs."""
+    seen = {}
+    for p in paths:
+        if isinstance(p, ScopeRecord):
+            continue
+        try:
+            st = os.stat(p)
+        except OSError:
+            continue  # the reader reports it
+        key = (st.st_dev, st.st_ino)
+        if key in seen:
+            raise UserError(f"SIGNAL.csv: {p} is the same file as {seen[key]}; give each run once "
+                            f"(it would count as two runs)")
+        seen[key] = p
+

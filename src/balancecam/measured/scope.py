@@ -52,6 +52,10 @@ class ScopeRecord:
     time_s: np.ndarray
     channels: dict
 
+    def __post_init__(self):
+        if not self.channels:
+            raise UserError(f"{self.path}: one column only (the time); a record needs a voltage column too")
+
     def channel(self, name: str | None = None) -> tuple[str, np.ndarray]:
         """The named channel (``None``: the first), with a helpful error."""
         if name is None:
