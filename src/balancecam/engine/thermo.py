@@ -26,10 +26,22 @@ import math
 
 import numpy as np
 
+from ..errors import UserError
 from .cycles import forward_distance_deg
 
 #: Annand radiation constant as the thesis gives it (Eq. 96) [W/(m² K⁴)].
 ANNAND_RADIATION_CONSTANT = 4.25e-9
+
+MAX_GAS_TEMPERATURE_K = 5000.0
+"""Hottest cylinder gas the model accepts [K]. The air-property fits of Eq. 93 and 95 turn negative
+at 5730 K and 5990 K (the heat-transfer coefficient then has a negative base to the power 0.7), and
+dissociation keeps a real SI engine's gas below about 3000 K; a state outside (0, 5000] K comes from
+a non-physical input, named by :func:`_nonphysical`."""
+#: Trapped-charge density below which a non-physical state is put down to the intake pressure [kg/m³]
+#: (a thousandth of atmospheric air's 1.2 kg/m³).
+MIN_CHARGE_DENSITY_KG_M3 = 1.2e-3
+#: Stroke-to-bore ratio below which a non-physical state is put down to the stroke rather than the bore [-].
+MIN_STROKE_TO_BORE = 0.05
 
 
 def first_law_step(p_prev, v_prev, v, heat_J, gamma):
@@ -238,6 +250,9 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
     if ht is not None:
         a_nu, bore, vp, tw = ht["a_nu"], ht["bore_m"], ht["piston_speed_m_s"], ht["wall_temperature_K"]
         rad = ANNAND_RADIATION_CONSTANT if ht["radiation"] else 0.0
+        if not 0.0 < tw <= MAX_GAS_TEMPERATURE_K:
+            raise UserError(f"engine.heat_transfer.wall_temperature_K: {tw:g} K is not a cylinder wall temperature; "
+                            f"allowed up to {MAX_GAS_TEMPERATURE_K:g} K (the thesis: 350 K)")
     p_out = np.empty(n)
     t_out = np.full(n, np.nan)
     q_out = np.zeros(n)
@@ -270,6 +285,9 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
                 hr = rad * (T * T + tw * tw) * (T + tw)
                 q = (hc + hr) * (T - tw) * area[i - 1] * dt
             p = (2.0 * (qf_l[i] - q) + p * num_l[i]) / den_l[i]
+            if not 0.0 < p * vl[i] / (mass * R) <= MAX_GAS_TEMPERATURE_K:  # not a gas any more
+                raise _nonphysical(p * vl[i] / (mass * R), float(theta_deg[i]), qf, mass, vl[i - 1], v, gamma, R,
+                                   charge_temperature_K, ht)
         if k > n:
             p_out[i] = p
             q_out[i] = q
@@ -277,6 +295,45 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
                 m_out[i] = mass
                 t_out[i] = p * vl[i] / (mass * R)
     return {"pressure_Pa": p_out, "temperature_K": t_out, "wall_heat_J": q_out, "trapped_mass_kg": m_out}
+
+
+def _nonphysical(T, theta, fuel_heat_J, mass, volume, volumes, gamma, R, charge_T, ht) -> UserError:
+    """The one-line error for a gas state outside (0, :data:`MAX_GAS_TEMPERATURE_K`], naming the key that drove it.
+
+    Notes
+    -----
+    Three causes, tested in turn:
+
+    1. the fuel heat of a cycle, :math:`\\Delta T = \\sum\\delta Q_f / (m c_v)` with
+       :math:`c_v = R/(\\gamma-1)`, alone heats the trapped charge past the
+       limit: ``engine.combustion.heating_value_J_kg`` (Eq. 66, 88);
+    2. the charge is too thin, density below :data:`MIN_CHARGE_DENSITY_KG_M3`,
+       so the wall heat of one step (Eq. 89–98, explicit in the step) exceeds
+       its energy: ``engine.gas_exchange.intake_pressure_Pa`` (Eq. 61);
+    3. otherwise the cylinder is too small for its wall:
+       ``engine.geometry.stroke_m`` when the stroke (swept volume over the
+       piston area) is below :data:`MIN_STROKE_TO_BORE` bores, else
+       ``engine.geometry.bore_m``.
+    """
+    state = f"the cylinder gas reaches {T:.3g} K at {theta:.1f}° crank (allowed (0, {MAX_GAS_TEMPERATURE_K:g}] K)"
+    cv = R / (gamma - 1.0)
+    rise = float(np.sum(np.clip(fuel_heat_J, 0.0, None))) / (mass * cv)
+    if charge_T + rise > MAX_GAS_TEMPERATURE_K:
+        return UserError(f"engine.combustion.heating_value_J_kg: {state}: the fuel heat of one cycle raises the "
+                         f"trapped charge by {rise:.3g} K; check the heating value (gasoline 44e6 J/kg), "
+                         f"efficiency and air_fuel_ratio")
+    rho = mass / volume
+    if rho < MIN_CHARGE_DENSITY_KG_M3:
+        return UserError(f"engine.gas_exchange.intake_pressure_Pa: {state}: the trapped charge is {rho:.3g} kg/m³, "
+                         f"too thin for its wall heat; the intake pressure is absolute, in Pa (idle: about 3e4)")
+    if ht is not None:
+        bore = ht["bore_m"]
+        stroke = float(np.ptp(volumes)) / (math.pi / 4.0 * bore * bore)
+        key = "stroke_m" if stroke < MIN_STROKE_TO_BORE * bore else "bore_m"
+        return UserError(f"engine.geometry.{key}: {state}: a {stroke:.3g} m stroke on a {bore:.3g} m bore leaves "
+                         f"{volume:.3g} m³ of gas against its wall, which the wall heat of one step overturns; "
+                         f"the sizes are in metres")
+    return UserError(f"engine: {state}; check the [engine] values")
 
 
 def firing_heat_release(theta_deg, *, cycle_deg, firing_tdc_deg, fuel_fractions, advance_deg, duration_deg,
