@@ -15,7 +15,7 @@ from .._plotting import pyplot
 from ..bench import BENCH, STATES
 from ..engine.model import run_engine
 from ..evaluate_designs import mechanism_from_design
-from ..output import result_dir, write_json
+from ..output import check_out, result_dir, write_json
 from ..variability import draw_cycles
 
 
@@ -50,6 +50,8 @@ def run(args) -> int:
     t0 = time.time()
     cfg = B.load_bench_config(args.study)
     problem, chain, spec = cfg["problem"], cfg["chain"], cfg["variability"]
+    out = Path(args.out) if args.out else Path("results") / cfg["name"]
+    check_out(out)
     _say(f"bench {cfg['name']}: engine and the thesis construction (both conventions) ...")
     cycle = run_engine(problem.engine, base_dir=problem.base_dir)
     models = {c: B.build_bench_model(problem, c, cycle) for c in {h.convention for h in cfg["hypotheses"]}}
@@ -92,7 +94,6 @@ def run(args) -> int:
                 optimal[r["name"]] = {"losses": B.predict_design(ocyc, mech, losses, chain),
                                       "losses_and_phase": B.predict_design(ocyc, mech, q, chain)}
 
-    out = Path(args.out) if args.out else Path("results") / cfg["name"]
     rows = _table(results)
     with result_dir(out) as tmp:
         with open(tmp / "fits.csv", "w", newline="") as fh:

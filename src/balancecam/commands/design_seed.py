@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from ..engine.model import run_engine
-from ..output import result_dir, write_csv
+from ..output import check_out, result_dir, write_csv
 from ..problem import load_problem
 from ..record import design_record, phase_record, write_design
 from ..report import write_report
@@ -28,6 +28,8 @@ def register(subparsers):
 
 def run(args) -> int:
     problem = load_problem(args.problem)
+    out = Path(args.out) if args.out else Path("results") / problem.name
+    check_out(out)
     print(f"design-seed {problem.name}: running the engine and the thesis construction ...", file=sys.stderr)
     cycle = run_engine(problem.engine, base_dir=problem.base_dir)
     sd = seed_design(problem, cycle)
@@ -35,7 +37,6 @@ def run(args) -> int:
     record = design_record(problem, sd.mechanism, ev, status="evaluated", kind="thesis-construction",
                            extra={"construction": construction_record(sd), "preload_study": sd.preload_study,
                                   "phase_sensitivity": phase_record(cycle, sd.mechanism)})
-    out = Path(args.out) if args.out else Path("results") / problem.name
     with result_dir(out) as tmp:
         write_design(tmp, problem, sd.mechanism, ev, record)
         if sd.preload_study:

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..evaluate_designs import COLUMNS, evaluate_designs, parse_speeds, plot_residual_vs_speed
-from ..output import result_dir, write_json
+from ..output import check_out, result_dir, write_json
 from ..problem import load_problem
 
 
@@ -53,10 +53,11 @@ def run(args) -> int:
     problem = load_problem(args.problem)
     speeds = parse_speeds(args.speeds) if args.speeds else default_speeds(problem)
     folders = [args.design] + list(args.compare)
+    out = Path(args.out) if args.out else Path("results") / f"{problem.name}_evaluate"
+    check_out(out)
     print(f"evaluate {problem.name}: {len(folders)} design(s) x ({len(problem.design.scenarios) if problem.design else 1} "
           f"scenario(s) + {len(speeds)} speeds) ...", file=sys.stderr)
     result = evaluate_designs(problem, folders, speeds_rpm=speeds)
-    out = Path(args.out) if args.out else Path("results") / f"{problem.name}_evaluate"
     with result_dir(out) as tmp:
         write_rows_csv(tmp / "evaluate.csv", result.rows, COLUMNS)
         write_json(tmp / "evaluate.json", {"problem": problem.name, "problem_file": str(problem.path),

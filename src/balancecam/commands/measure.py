@@ -10,7 +10,7 @@ import numpy as np
 from .. import measured
 from .._plotting import pyplot
 from ..errors import UserError
-from ..output import result_dir, write_csv, write_json
+from ..output import check_out, result_dir, write_csv, write_json
 
 DESCRIPTION = """\
 Turn trigger-wheel oscilloscope records (one CSV per run) into the crank speed
@@ -85,13 +85,14 @@ def run(args) -> int:
     pitch = 360.0 / args.teeth if args.teeth > 0 else 0.0
     step = args.grid_deg or (pitch / 2 if args.edges == "both" else pitch)
     points = max(1, int(round(args.smooth_deg / step))) if step > 0 else 1
+    out = Path(args.out) if args.out else Path("results") / Path(args.signals[0]).stem / "measure"
+    check_out(out)
     result = measured.measure(
         args.signals, args.teeth, args.inertia_kg_m2, missing_teeth=args.missing_teeth,
         channel=args.channel, reference_channel=args.reference_channel, cycle=args.cycle,
         cycle_phase=args.cycle_phase, offset_deg=args.phase_offset_deg, edges=args.edges,
         hysteresis=args.hysteresis, remove_dc=not args.no_dc_removal, grid_deg=args.grid_deg,
         smooth_points=points, progress=_progress)
-    out = Path(args.out) if args.out else Path("results") / Path(args.signals[0]).stem / "measure"
     mean = result.summary["mean"]["mean_rad_s"]
     if not (np.isfinite(mean) and MIN_SPEED_RAD_S <= mean <= MAX_SPEED_RAD_S):
         raise UserError(f"SIGNAL.csv: mean speed {mean:.4g} rad/s is outside {MIN_SPEED_RAD_S:g} to "

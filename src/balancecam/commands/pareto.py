@@ -14,9 +14,15 @@ from ..errors import UserError
 from ..optimize.front import OBJECTIVES
 from ..optimize.pareto import sweep
 from ..optimize.pareto_report import compare_with_front, find_compare_problem, thesis_point
-from ..output import result_dir, write_json
+from ..output import check_out, result_dir, write_json
 from ..problem import load_problem
 from ..report import write_report
+from ._checks import check_lift_band
+
+MAX_POINTS = 500
+"""Most points a sweep takes (each an NLP solve of seconds: 500 is hours on two workers)."""
+MAX_WORKERS = 256
+"""Most worker processes (each holds a prepared NLP)."""
 
 DESCRIPTION = """\
 ε-constraint sweep: solve the unconstrained design (the smoothest the problem
@@ -169,8 +175,14 @@ def run(args) -> int:
     problem = load_problem(args.problem)
     if problem.mechanism is None or problem.design is None:
         raise UserError("pareto needs [mechanism] and [design] sections in the problem file")
+    if not 2 <= args.points <= MAX_POINTS:
+        raise UserError(f"--points: {args.points} must be from 2 to {MAX_POINTS}")
+    if args.workers is not None and not 1 <= args.workers <= MAX_WORKERS:
+        raise UserError(f"--workers: {args.workers} must be from 1 to {MAX_WORKERS}")
+    check_lift_band(problem)
     compare = resolve_compare(problem, Path(args.problem), args.compare)
     out = Path(args.out) if args.out else Path("results") / f"{problem.name}_pareto"
+    check_out(out)
     result = sweep(problem, objective=args.objective, points=args.points, workers=args.workers,
                    scheduler=args.scheduler, start=args.start, designs=args.designs, html=args.html)
     thesis = position = None

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from ..errors import UserError
+from ..output import check_out
 from ..problem import load_problem
 from ..simulate import flywheel_study, simulate, write_simulation
 
@@ -29,6 +30,7 @@ def run(args) -> int:
         raise UserError(f"--flywheel-scale: must be from 0 to 1000, got {args.flywheel_scale:g}")
     problem = load_problem(args.problem)
     out = Path(args.out) if args.out else Path("results") / problem.name
+    check_out(out)
     print(f"simulating {problem.name} ...", file=sys.stderr)
     try:
         result = simulate(problem, flywheel_scale=args.flywheel_scale)

@@ -6,8 +6,10 @@ import sys
 from pathlib import Path
 
 from ..api import solve
+from ..output import check_out
 from ..problem import load_problem
 from ..report import conflict_rows
+from ._checks import check_lift_band
 
 
 def register(subparsers):
@@ -28,7 +30,9 @@ def register(subparsers):
 
 def run(args) -> int:
     problem = load_problem(args.problem)
+    check_lift_band(problem)
     out = Path(args.out) if args.out else Path("results") / problem.name
+    check_out(out)  # refused before the solve, not after it
     design = solve(problem, discrete=False if args.continuous else None, progress=not args.quiet)
     outcome, record, search = design.outcome, design.record, design.search
     if not args.quiet:
