@@ -8,8 +8,9 @@ Every command that writes files goes through :func:`result_dir`. The rules
    recursively) and ``--out`` are resolved with ``realpath`` and compared by
    path and by (device, inode) of every folder above them, so a symlink, a
    ``..`` or a bind mount does not hide an input. Nothing that is an input or
-   holds one is ever replaced, with or without ``--force``; neither is the
-   current folder or one that holds it, a mount point (``/proc``, ``/``), the
+   holds one is ever replaced, with or without ``--force``, nor a folder
+   inside an input folder that holds anything balancecam did not write;
+   neither is the current folder or one that holds it, a mount point (``/proc``, ``/``), the
    home folder or one that holds it, or (with ``--force``) a top-level folder
    of the file system that is not a balancecam result.
 2. **Ours means listed.** A folder at ``--out`` is replaced only if it is a
@@ -453,13 +454,17 @@ def check_out(out: str | Path, force: bool | None = None, *, rewrite: bool = Fal
             if _holds(p, home):
                 raise OutputError(f"--out: {out} is the home folder or holds it; name a new folder "
                                   f"(not replaced, even with --force)")
-    for inp in input_closure(_CONTEXT["inputs"]):
+    given = [Path(os.path.abspath(i)) for i in _CONTEXT["inputs"]]
+    for inp in dict.fromkeys(given + input_closure(_CONTEXT["inputs"])):   # as given (a link is one) and resolved
         if rewrite and _holds(p, inp):
             continue  # the folder rewritten keeps its files
         if _holds(p, inp):
             what = "is" if Path(os.path.realpath(inp)) == Path(os.path.realpath(p)) else "holds"
             raise OutputError(f"--out: {out} {what} the input {inp}; name another folder "
                               f"(inputs are never replaced, even with --force)")
+        if exists and os.path.isdir(inp) and _holds(Path(os.path.realpath(inp)), p) and foreign_entries(p) != []:
+            raise OutputError(f"--out: {out} is inside the input folder {inp} and holds files balancecam did not "
+                              f"write; name another folder (never replaced, even with --force)")
     for anc in p.parents:
         if anc.exists() and not anc.is_dir():
             raise OutputError(f"--out: {out} is below {anc}, which is a file, not a folder")
@@ -682,6 +687,7 @@ def _swap(pfd: int, tmp: Path, out: Path, force: bool, rewrite) -> None:
     except BaseException:
         with contextlib.suppress(OSError):
             os.rename(old / "x", out)
+            shutil.rmtree(old, ignore_errors=True)
         raise
     shutil.rmtree(old, ignore_errors=True)
 
