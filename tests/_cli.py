@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import io
 import json
 import math
+import os
 import re
 from pathlib import Path
 
@@ -58,3 +60,34 @@ def check_outcome(rc, err, out_dir: Path, cmd: str):
 
 def finite(x) -> bool:
     return isinstance(x, (int, float)) and math.isfinite(x)
+
+
+def tree(p) -> dict:
+    """{relative path: sha256, 'link -> target' or 'dir'} of everything below ``p``, links not followed."""
+    p = Path(p)
+    if not os.path.lexists(p):
+        return {}
+    if p.is_symlink():
+        return {".": f"link -> {os.readlink(p)}"}
+    if p.is_file():
+        return {".": hashlib.sha256(p.read_bytes()).hexdigest()}
+    out = {}
+    for dirpath, dirnames, filenames in os.walk(p):
+        for n in dirnames + filenames:
+            q = Path(dirpath) / n
+            rel = str(q.relative_to(p))
+            if q.is_symlink():
+                out[rel] = f"link -> {os.readlink(q)}"
+                if n in dirnames:
+                    dirnames.remove(n)
+            elif q.is_dir():
+                out[rel] = "dir"
+            else:
+                out[rel] = hashlib.sha256(q.read_bytes()).hexdigest()
+    return out
+
+
+def resolved_out(out) -> Path:
+    """``--out`` as the output contract sees it: absolute, the folders above it resolved, its own name kept."""
+    a = Path(os.path.abspath(out))
+    return Path(os.path.realpath(a.parent)) / a.name

@@ -1,7 +1,10 @@
 """Fuzz the readers through the CLI: a one-line error with nothing written, or a valid, finite result.
 
 CI runs a few dozen cases per target (well under a minute, no solves); a longer local run:
-``BALANCECAM_FUZZ_EXAMPLES=500 python -m pytest tests/test_fuzz.py``.
+``BALANCECAM_FUZZ_EXAMPLES=500 python -m pytest tests/test_fuzz.py``. The last three targets
+(issue 27) are about the output contract through the CLI: ``--out`` among links, results, user
+folders, inputs, home and the working folder; files a problem refers to; ``report`` rewriting a
+folder that holds user files and links.
 """
 
 from __future__ import annotations
@@ -17,7 +20,9 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from _cli import DESIGN, check_outcome, run
+from balancecam.output import MANIFEST
+
+from _cli import DESIGN, check_outcome, resolved_out, run, tree
 
 ROOT = Path(__file__).resolve().parents[1]
 N = int(os.environ.get("BALANCECAM_FUZZ_EXAMPLES", "25"))
@@ -213,3 +218,175 @@ def test_fuzz_records(content, extra):
         check_outcome(rc, err, out, "measure")
     finally:
         shutil.rmtree(d, ignore_errors=True)
+
+
+# --- paths, links, references and rewrites through the CLI (issue 27) ----------------------------------------------
+# The property over many more cases, at the level of balancecam.output, is in tests/test_output_safety.py.
+
+def _changes(before: dict, after: dict) -> set:
+    return {k for k in set(before) | set(after) if before.get(k) != after.get(k)}
+
+
+def _check_no_loss(root: Path, before: dict, after: dict, out: Path, rc: int, ours: set, force: bool, protected):
+    """Nothing outside ``out`` changed (but new parent folders); ``out`` only on success, and only if allowed."""
+    res = resolved_out(out)
+
+    def under(k):
+        q = root / k
+        return q == res or res in q.parents
+
+    changed = _changes(before, after)
+    outside = {k for k in changed if not under(k) and not (k not in before and root / k in res.parents)}
+    assert not outside, outside
+    if rc != 0:
+        assert not {k for k in changed if k in before}, changed
+        return
+    assert (res / MANIFEST).is_file()
+    for q in protected:
+        assert not (q == res or res in q.parents), (q, res)
+    lost = {k for k in before if under(k) and before[k] != after.get(k) and Path(k).name != MANIFEST}
+    if lost and not force:
+        assert str(res.relative_to(root)) in ours, lost
+
+
+OUT_CHOICES = ("d", "dlink", "r", "r_notes", "u", "ulink", "f.txt", "d/export", "dlink/export", "new", "work",
+               "home", "d/design.json", "rlink", "work/..")
+
+
+@st.composite
+def out_cases(draw):
+    return {"design": draw(st.sampled_from(["d", "dlink"])), "out": draw(st.sampled_from(OUT_CHOICES)),
+            "force": draw(st.booleans())}
+
+
+@FUZZ
+@given(out_cases())
+def test_fuzz_out_through_links(case):
+    """export DESIGN --out X [--force] for X among links, results, user folders, inputs, home and cwd."""
+    root = _case_dir()
+    cwd, home_env = os.getcwd(), os.environ.get("HOME")
+    try:
+        (root / "work").mkdir()
+        (root / "home").mkdir()
+        (root / "home" / "thesis.tex").write_text("years\n")
+        d = root / "d"
+        d.mkdir()
+        for f in ("design.json", "profile.csv"):
+            shutil.copy(DESIGN / f, d / f)
+        for name in ("r", "r_notes"):
+            rc, _, err = run(["export", d, "--format", "csv", "--out", root / name])
+            assert rc == 0, err
+        (root / "r_notes" / "NOTES.txt").write_text("mine\n")
+        (root / "u").mkdir()
+        (root / "u" / "thesis.tex").write_text("mine\n")
+        (root / "f.txt").write_text("file\n")
+        for link, target in (("dlink", "d"), ("ulink", "u"), ("rlink", "r")):
+            (root / link).symlink_to(target)
+        os.environ["HOME"] = str(root / "home")
+        os.chdir(root / "work")
+        out = root / {"home": "home"}.get(case["out"], case["out"])
+        before = tree(root)
+        rc, _, err = run(["export", root / case["design"], "--format", "csv", "--out", out,
+                          *(["--force"] if case["force"] else [])])
+        assert "Traceback" not in err and rc in (0, 2), err
+        _check_no_loss(root, before, tree(root), out, rc, {"r", "d/export"}, case["force"],
+                       [root / "home", root / "work", d / "design.json", d / "profile.csv"])
+    finally:
+        os.chdir(cwd)
+        if home_env is None:
+            os.environ.pop("HOME", None)
+        else:
+            os.environ["HOME"] = home_env
+        shutil.rmtree(root, ignore_errors=True)
+
+
+MEASURED = (ROOT / "problems" / "gx120_measured.toml").read_text()
+
+
+@st.composite
+def reference_cases(draw):
+    return {"torque": draw(st.sampled_from(["m1/torque.csv", "data/t.csv", "t.csv", "sub/deep/t.csv"])),
+            "problem_dir": draw(st.sampled_from([".", "p", "sub"])),
+            "out": draw(st.sampled_from(["m1", "data", "sub", "sub/deep", "p", "new", "m1/x"])),
+            "force": draw(st.booleans())}
+
+
+@settings(parent=FUZZ, max_examples=max(5, N // 3))
+@given(reference_cases())
+def test_fuzz_problem_references(case):
+    """simulate P.toml --out X: X never is nor holds the torque table P refers to (nor P), --force or not."""
+    root = _case_dir()
+    try:
+        rc, _, err = run(["measure", ROOT / "problems" / "measured" / "gx120_vr_run01.csv", "--teeth", 36,
+                          "--missing-teeth", 1, "--inertia-kg-m2", 0.01474, "--no-plots", "--out", root / "m1"])
+        assert rc == 0, err
+        pdir = root / case["problem_dir"]
+        pdir.mkdir(parents=True, exist_ok=True)
+        torque = root / case["torque"]
+        if not torque.exists():
+            torque.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(ROOT / "problems" / "measured" / "gx120_measured_torque.csv", torque)
+        rel = os.path.relpath(torque, pdir)
+        problem = pdir / "pm.toml"
+        problem.write_text(MEASURED.replace('torque_csv = "measured/gx120_measured_torque.csv"',
+                                            f'torque_csv = "{rel}"'))
+        out = root / case["out"]
+        before = tree(root)
+        rc, _, err = run(["simulate", problem, "--out", out, *(["--force"] if case["force"] else [])])
+        assert "Traceback" not in err and rc in (0, 2), err
+        _check_no_loss(root, before, tree(root), out, rc, {"m1"}, case["force"], [torque, problem])
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+
+
+@st.composite
+def report_folders(draw):
+    extras = draw(st.lists(st.sampled_from(["notes", "md_link", "png_link", "dangling", "subdir", "html_file",
+                                            "bad_json", "d_gt_D"]), max_size=4, unique=True))
+    return extras, draw(st.booleans())
+
+
+@settings(parent=FUZZ, max_examples=max(5, N // 3))
+@given(report_folders())
+def test_fuzz_report_in_place(case):
+    """report DIR on a folder with user files, links in and out, a bad record: nothing but the report changes."""
+    extras, html = case
+    root = _case_dir()
+    try:
+        d = root / "d"
+        d.mkdir()
+        for f in ("design.json", "speed.png", "torque.png"):
+            shutil.copy(DESIGN / f, d / f)
+        (root / "outside.md").write_text("the user's\n")
+        (root / "outside.png").write_bytes((DESIGN / "cam.png").read_bytes())
+        if "notes" in extras:
+            (d / "NOTES.txt").write_text("notes\n")
+        if "md_link" in extras:
+            (d / "report.md").symlink_to(root / "outside.md")
+        if "png_link" in extras:
+            (d / "cam.png").symlink_to(root / "outside.png")
+        if "dangling" in extras:
+            (d / "gone.csv").symlink_to(root / "nowhere")
+        if "subdir" in extras:
+            (d / "mine").mkdir()
+            (d / "mine" / "x.txt").write_text("x\n")
+        if "html_file" in extras:
+            (d / "report.html").write_text("<p>an old report</p>\n")
+        rec = json.loads((d / "design.json").read_text())
+        if "bad_json" in extras:
+            rec = {}
+        elif "d_gt_D" in extras:
+            rec["spring"]["wire_diameter_m"] = 2 * rec["spring"]["mean_diameter_m"]
+        (d / "design.json").write_text(json.dumps(rec))
+        before = tree(root)
+        rc, _, err = run(["report", d, *([] if html else ["--no-html"])])
+        assert "Traceback" not in err and rc in (0, 2), err
+        after = tree(root)
+        changed = _changes(before, after)
+        if rc == 2:
+            assert changed == set(), changed
+            return
+        written = {"d/report.md", "d/report.html", "d/spring_range.png", f"d/{MANIFEST}"}
+        assert changed <= written, changed - written
+    finally:
+        shutil.rmtree(root, ignore_errors=True)

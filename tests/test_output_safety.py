@@ -14,7 +14,6 @@ from __future__ import annotations
 import contextlib
 import csv
 import errno
-import hashlib
 import json
 import math
 import os
@@ -33,7 +32,7 @@ from hypothesis import strategies as st
 from balancecam import output
 from balancecam.output import MANIFEST, result_dir
 
-from _cli import DESIGN, error_lines, leftovers, run
+from _cli import DESIGN, error_lines, leftovers, run, tree
 from _coarse import VERY_COARSE, coarse_optimal_text
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -44,31 +43,6 @@ MEASURE = ["--teeth", 36, "--missing-teeth", 1, "--inertia-kg-m2", 0.01474, "--n
 
 
 # --- helpers ---------------------------------------------------------------------------------------------------
-
-def tree(p: Path) -> dict:
-    """{relative path: sha256 or 'link -> target' or 'dir'} of everything below ``p`` (links not followed)."""
-    p = Path(p)
-    if not os.path.lexists(p):
-        return {}
-    if p.is_symlink():
-        return {".": f"link -> {os.readlink(p)}"}
-    if p.is_file():
-        return {".": hashlib.sha256(p.read_bytes()).hexdigest()}
-    out = {}
-    for dirpath, dirnames, filenames in os.walk(p):
-        for n in dirnames + filenames:
-            q = Path(dirpath) / n
-            rel = str(q.relative_to(p))
-            if q.is_symlink():
-                out[rel] = f"link -> {os.readlink(q)}"
-                if n in dirnames:
-                    dirnames.remove(n)
-            elif q.is_dir():
-                out[rel] = "dir"
-            else:
-                out[rel] = hashlib.sha256(q.read_bytes()).hexdigest()
-    return out
-
 
 @pytest.fixture
 def design(tmp_path):
@@ -287,13 +261,15 @@ def test_stale_looking_user_folders_are_not_cleaned(tmp_path):
     for name in (".sim1.old-backup", ".sim1.tmp-mine"):
         (tmp_path / name).mkdir()
         (tmp_path / name / "keep.txt").write_text("mine\n")
+    before = {n: tree(tmp_path / n) for n in (".sim1.old-backup", ".sim1.tmp-mine")}
     # even a copy of a real temporary folder, lock file and all, is not ours (its inode differs)
     with result_dir(tmp_path / "sim1") as t:
         shutil.copytree(t, tmp_path / ".sim1.tmp-copy")
         (t / "x").write_text("1")
-    before = {n: tree(tmp_path / n) for n in (".sim1.old-backup", ".sim1.tmp-mine", ".sim1.tmp-copy")}
+    before[".sim1.tmp-copy"] = tree(tmp_path / ".sim1.tmp-copy")
     a_result(tmp_path / "sim1")
     assert {n: tree(tmp_path / n) for n in before} == before
+    assert all(before.values())
 
 
 def test_a_moved_away_result_with_a_temporary_name_is_not_cleaned(tmp_path):
@@ -462,6 +438,10 @@ def test_report_rewrites_a_pareto_folder_as_one_unit(seed, tmp_path):
     (front / "pareto.csv").write_text("index\n1\n")
     for i in (1, 4, 9):
         shutil.copytree(seed, front / "points" / f"{i:02d}")
+    for i in (1, 4):   # records edited since their reports: a rewrite would change the reports
+        rec = json.loads((front / "points" / f"{i:02d}" / "design.json").read_text())
+        rec["problem"] = f"point {i}"
+        (front / "points" / f"{i:02d}" / "design.json").write_text(json.dumps(rec))
     rec = json.loads((front / "points" / "09" / "design.json").read_text())
     rec["constraints"] = {"pressure_angle": 5}          # valid JSON, a record no report can be made of
     (front / "points" / "09" / "design.json").write_text(json.dumps(rec))
@@ -857,9 +837,8 @@ def test_fuzz_paths_links_references_signals(case):
     """
     import tempfile
 
-    from balancecam import interrupt
-
     root = Path(tempfile.mkdtemp(prefix="bcsafe-"))
+    intr = None
     old_cwd, old_home = os.getcwd(), os.environ.get("HOME")
     saved = dict(rename=getattr(output, "_renameat2", None))
     try:
@@ -891,9 +870,10 @@ def test_fuzz_paths_links_references_signals(case):
             output.os.rename = faulty
         ok = False
         try:
-            if fault == "requested":
-                interrupt.install()
-                interrupt._STATE["requested"] = True
+            if fault == "requested":   # SIGINT recorded, its exception swallowed by a library
+                from balancecam import interrupt as intr
+                intr.install()
+                intr._STATE["requested"] = True
             with result_dir(given_out, **({"rewrite": True} if case["rewrite"] else {})) as tmp:
                 for i in range(case["files"]):
                     (tmp / f"written{i}.txt").write_text(f"{i}\n")
@@ -909,7 +889,8 @@ def test_fuzz_paths_links_references_signals(case):
         finally:
             output._swap = real_swap
             output.os.rename = real_rename
-            interrupt.uninstall()
+            if intr is not None:
+                intr.uninstall()
             output.configure()
         after = tree(root)
 
