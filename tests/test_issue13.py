@@ -353,7 +353,7 @@ def test_bad_design_folders(design, tmp_path, cmd, kind):
     elif kind == "string radius":
         edit_design(design, lambda r: r["cam"].update(base_radius_m="50"))
     else:
-        edit_design(design, lambda r: r.pop("variables", None))
+        edit_design(design, lambda r: r.pop("variables", None) and None)   # the record without its variables
         lines = (design / "profile.csv").read_text().splitlines()
         cells = lines[5].split(",")
         cells[2] = "nan"

@@ -720,11 +720,15 @@ def test_spring_needs_a_whole_coil():
 
 
 def test_cam_roller_larger_than_the_prime_circle(tmp_path):
-    # cam --prime-circle-mm 5 --roller-radius-mm 8 reported "undercut: False"
-    t = lift_table(tmp_path / "lift.csv")
-    refused(["cam", t, "--prime-circle-mm", 5, "--roller-radius-mm", 8, "--out", tmp_path / "o"],
-            "--roller-radius-mm")
-    assert not (tmp_path / "o").exists()
+    # cam --prime-circle-mm 5 --roller-radius-mm 8 reported "undercut: False" (a 30 mm lift: the pitch curve's
+    # curvature stays below 1/8 mm, but at the lowest lift the roller covers the cam centre)
+    t = lift_table(tmp_path / "lift.csv", scale=5.0)
+    out = tmp_path / "o"
+    rc, stdout, err = run(["cam", t, "--prime-circle-mm", 5, "--roller-radius-mm", 8, "--out", out])
+    assert rc == 1 and "Traceback" not in err, err
+    chk = json.loads((out / "check.json").read_text())
+    assert chk["verdict"] == "FAIL" and chk["constraints"]["undercut"]["ok"] is False
+    assert "FAIL  undercut" in stdout and not (out / "cam.dxf").exists()
 
 
 def test_spring_txt_with_a_stale_rate(design, tmp_path):

@@ -274,7 +274,7 @@ def _check_spring(spring: dict | None, path) -> None:
         return
     d, D, na = (spring.get(k) for k in ("wire_diameter_m", "mean_diameter_m", "active_coils"))
     if isinstance(d, (int, float)) and isinstance(D, (int, float)) and not D > d:
-        raise UserError(f"{path}: spring.wire_diameter_m {d:g} must be below spring.mean_diameter_m {D:g} "
+        raise UserError(f"{path}: spring.wire_diameter_m {d:g} must be below mean_diameter_m {D:g} "
                         f"(spring index D/d above 1); the spring section was edited or is not a spring")
     k = spring.get("rate_from_geometry_N_per_m")
     mat = sp.MATERIALS.get(spring.get("material")) if isinstance(spring.get("material"), str) else None

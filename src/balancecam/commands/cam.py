@@ -208,11 +208,9 @@ def run(args):
         raise UserError(f"--offset-mm: |{args.offset_mm}| must be below the prime circle {r0 * 1e3:g} mm")
     export.check_cam_size(s, r0, rr, "LIFT.csv", names=(size_flag, "--roller-radius-mm"))
     chk = cam.profile_check(lift, r0, rr, e, g)
-    if chk["min_pitch_radius_m"] <= rr:
-        raise UserError(f"--roller-radius-mm: a {args.roller_radius_mm:g} mm roller does not fit inside the smallest "
-                        f"pitch radius {chk['min_pitch_radius_m'] * 1e3:.3g} mm (prime circle {r0 * 1e3:g} mm and the "
-                        f"lowest lift): the cam surface would pass through its centre; give a larger prime circle "
-                        f"or a smaller roller")
+    through_centre = chk["min_pitch_radius_m"] <= rr
+    if through_centre:  # the roller reaches past the cam centre: no cam surface there, whatever the curvature
+        chk["undercut"] = True
     if chk["min_along_axis_m"] <= 0:
         raise UserError(f"lift table: lift {chk['lift_min_m'] * 1e3:.3f} mm takes the roller centre through the "
                         f"cam centre with prime circle {r0 * 1e3:g} mm")
@@ -245,7 +243,10 @@ def run(args):
                               f"{args.min_curvature_radius_mm:g} mm)"},
         "undercut": {"value": chk["min_undercut_margin"], "limit": 0.0, "kind": "min", "unit": "-",
                      "ok": not chk["undercut"],
-                     "text": f"undercut margin 1 − r κ_p = {chk['min_undercut_margin']:.3f} (limit > 0)"},
+                     "text": f"undercut margin 1 − r κ_p = {chk['min_undercut_margin']:.3f} (limit > 0)"
+                             + (f"; the roller ({rr * 1e3:g} mm) is larger than the smallest pitch radius "
+                                f"{chk['min_pitch_radius_m'] * 1e3:.3g} mm: the surface would pass through the "
+                                f"cam centre" if through_centre else "")},
         "hub": {"value": web, "limit": args.min_web_mm * 1e-3, "kind": "min", "unit": "m",
                 "ok": web >= args.min_web_mm * 1e-3,
                 "text": f"hub web {web * 1e3:.2f} mm = base circle {chk['base_circle_radius_m'] * 1e3:.2f} − "
