@@ -20,7 +20,9 @@ import importlib
 import math
 import os
 import pkgutil
+import signal
 import sys
+import threading
 
 from . import __version__, commands, interrupt, output
 from .errors import UserError
@@ -131,6 +133,8 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     finally:
         interrupt.uninstall()
+        if argv is None and threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)  # the program's end: a late Ctrl-C changes nothing
 
 
 def _run(argv) -> int:

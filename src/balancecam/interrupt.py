@@ -19,7 +19,9 @@ of one run) puts a SIGINT handler in place that
    the caller instead of a failed solve's fallback.
 
 :func:`deferred` holds SIGINT back for the few system calls that put a result
-in place, so a Ctrl-C never lands between them.
+in place, so a Ctrl-C never lands between them; after them (:func:`committed`)
+a Ctrl-C is dropped: the run is done but for printing, and exiting 130 with a
+new ``--out`` in place would say the opposite.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ import signal
 import sys
 import threading
 
-_STATE = {"installed": False, "previous": None, "requested": False, "held": None, "pid": None}
+_STATE = {"installed": False, "previous": None, "requested": False, "held": None, "pid": None, "committed": False}
 
 
 def _main_thread() -> bool:
@@ -52,7 +54,7 @@ def uninstall() -> None:
         signal.signal(signal.SIGINT, _STATE["previous"] or signal.default_int_handler)
         if sys.getprofile() is _hook:
             sys.setprofile(None)
-    _STATE.update(installed=False, previous=None, requested=False, held=None)
+    _STATE.update(installed=False, previous=None, requested=False, held=None, committed=False)
 
 
 def requested() -> bool:
@@ -98,9 +100,27 @@ def _hook(frame, event, arg):
         raise KeyboardInterrupt
 
 
+def committed() -> None:
+    """The run's result is in place: a SIGINT from now on is dropped (what is left is printing it).
+
+    The output contract calls it after the swap; every command writes its
+    folder last. :func:`uncommitted` (the next :func:`~balancecam.output.result_dir`)
+    undoes it.
+    """
+    if _STATE["installed"]:
+        _STATE["committed"] = True
+
+
+def uncommitted() -> None:
+    """A new result is being written: SIGINT stops the run again."""
+    _STATE["committed"] = False
+
+
 def _handler(signum, frame):
     if _STATE["held"] is not None:  # inside :func:`deferred`
         _STATE["held"].append(signum)
+        return
+    if _STATE["committed"]:
         return
     _STATE["requested"] = True
     stop_workers()

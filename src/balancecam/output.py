@@ -766,6 +766,7 @@ def result_dir(out: str | Path, *, force: bool | None = None, rewrite: bool = Fa
     """
     force = _CONTEXT["force"] if force is None else force
     given = out
+    interrupt.uncommitted()
     out = check_out(out, force, rewrite=rewrite)
     parent = out.parent
     try:
@@ -816,6 +817,7 @@ def result_dir(out: str | Path, *, force: bool | None = None, rewrite: bool = Fa
             with _locked(pfd), interrupt.deferred():
                 interrupt.raise_if_requested()  # a Ctrl-C a library swallowed: nothing is put in place
                 _swap(pfd, tmp, out, force, None if before is None else before[2])
+                interrupt.committed()
                 with contextlib.suppress(OSError):
                     os.unlink(out / LOCK)  # tmp's lock came along
         except BaseException as exc:
