@@ -552,17 +552,17 @@ def test_measure_warns_on_a_low_sample_rate(tmp_path):
     assert rc == 0 and "warning" in err and "samples per tooth" in err, err
 
 
-@pytest.mark.parametrize("name", ["../../escape", "/tmp/balancecam-escape", "..", "a/b"])
+@pytest.mark.parametrize("name", ["../../escape", "ABSOLUTE", "..", "a/b"])
 def test_a_problem_name_stays_inside_results(tmp_path, monkeypatch, name):
     # name = "../../escape" or an absolute path wrote outside results/
     work = tmp_path / "a" / "b"
     work.mkdir(parents=True)
     monkeypatch.chdir(work)
+    name = str(tmp_path / "abs-escape") if name == "ABSOLUTE" else name
     p = work / "p.toml"
     p.write_text(f'name = "{name}"\n' + TWO_STROKE.read_text().split("\n", 1)[1].replace('name = "two_stroke"', ""))
     refused(["simulate", p], "name")
     assert sorted(os.listdir(tmp_path)) == ["a"] and sorted(os.listdir(work)) == ["p.toml"]
-    assert not Path("/tmp/balancecam-escape").exists()
 
 
 # --- 6. tracebacks become one line ----------------------------------------------------------------------------
