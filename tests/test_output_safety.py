@@ -402,7 +402,7 @@ def test_report_on_a_full_disk_leaves_the_old_report(seed, monkeypatch):
 
     monkeypatch.setattr(Path, "write_text", full)
     line = refused(["report", seed], "No space left on device")
-    assert "--out" in line
+    assert "DESIGN_DIR" in line
     assert tree(seed) == before and leftovers(seed.parent, "seed") == []
 
 

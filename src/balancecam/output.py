@@ -362,29 +362,23 @@ def foreign_entries(folder: str | Path, limit: int = 3) -> list[str] | None:
         return None
     if not stat.S_ISDIR(st.st_mode):
         return None
-    try:
-        entries = list(_walk(p))
-    except OverflowError:
-        return [f"more than {_MAX_ENTRIES} entries"]
-    except OSError as exc:
-        return [f"unreadable ({exc.strerror})"]
-    if not entries:
-        return []
-    names = {rel.as_posix(): s for rel, s in entries}
-    if MANIFEST in names:
+    manifest = None
+    if os.path.lexists(p / MANIFEST):
         manifest = read_manifest(p)
         if manifest is None:
             return [f"{MANIFEST} (not a balancecam manifest)"]
         listed = _listed(manifest) | {MANIFEST, LOCK}
         parents = {q.as_posix() for f in listed for q in Path(f).parents if q.parts}
-        bad = [n for n, s in names.items()
-               if not ((n in listed and (stat.S_ISREG(s.st_mode) or n == MANIFEST))
-                       or (n in parents and stat.S_ISDIR(s.st_mode)))]
-    else:
-        bad = []
-        for n, s in names.items():
-            parts = Path(n).parts
-            if stat.S_ISDIR(s.st_mode):
+    bad, top = [], set()
+    try:
+        for rel, s in _walk(p):   # stops at the limit-th entry that is not ours
+            n, parts = rel.as_posix(), rel.parts
+            if len(parts) == 1:
+                top.add(n)
+            if manifest is not None:
+                ok = (n in listed and (stat.S_ISREG(s.st_mode) or n == MANIFEST)) or \
+                     (n in parents and stat.S_ISDIR(s.st_mode))
+            elif stat.S_ISDIR(s.st_mode):
                 ok = (parts[0] in _LEGACY_FOLDERS and len(parts) == 1) or \
                      (parts[0] == "points" and len(parts) == 2 and parts[1].isdigit())
             else:
@@ -392,10 +386,17 @@ def foreign_entries(folder: str | Path, limit: int = 3) -> list[str] | None:
                     (len(parts) == 1 or parts[0] in _LEGACY_FOLDERS)
             if not ok:
                 bad.append(n)
-        top = {n for n in names if "/" not in n}
-        if not bad and not any(sig <= top for sig in _LEGACY_SIGNATURES):
-            bad = sorted(top)
-    return sorted(bad)[:limit] if bad else []
+                if len(bad) >= limit:
+                    break
+    except OverflowError:
+        return [f"more than {_MAX_ENTRIES} entries"]
+    except OSError as exc:
+        return [f"unreadable ({exc.strerror})"]
+    if bad:
+        return sorted(bad)
+    if manifest is None and top and not any(sig <= top for sig in _LEGACY_SIGNATURES):
+        return sorted(top)[:limit]    # every name is one balancecam writes, but no command writes just these
+    return []
 
 
 def is_result_folder(path: str | Path) -> bool:
@@ -416,7 +417,7 @@ def _stem(name: str) -> str:
 # checking --out
 # ---------------------------------------------------------------------------
 
-def check_out(out: str | Path, force: bool | None = None, *, rewrite: bool = False) -> Path:
+def check_out(out: str | Path, force: bool | None = None, *, rewrite: bool = False, label: str = "--out") -> Path:
     """Validate ``--out`` before any work is done; returns it as an absolute path (folders above resolved).
 
     Parameters
@@ -427,6 +428,8 @@ def check_out(out: str | Path, force: bool | None = None, *, rewrite: bool = Fal
     rewrite : bool
         ``out`` is the existing folder the run rewrites (``report``): its own
         files may be inputs, and what is not ours is kept, not refused.
+    label : str
+        How the messages name ``out`` (the option or argument it came from).
 
     Raises
     ------
@@ -439,20 +442,21 @@ def check_out(out: str | Path, force: bool | None = None, *, rewrite: bool = Fal
     """
     force = _CONTEXT["force"] if force is None else force
     if str(out).strip() == "" or "\x00" in str(out):
-        raise OutputError("--out: empty path; name a folder")
+        raise OutputError(f"{label}: empty path; name a folder")
     p = _resolved(out)
     if len(p.name.encode("utf-8", "surrogateescape")) > 255:
-        raise OutputError(f"--out: the name {p.name[:40]}... is longer than 255 bytes")
+        raise OutputError(f"{label}: the name {p.name[:40]}... is longer than 255 bytes")
     exists = os.path.lexists(p)
     is_link = exists and os.path.islink(p)
     if exists and not is_link:
         if _holds(p, Path(os.getcwd())):
-            raise OutputError(f"--out: {out} is the current folder or holds it; name a new folder")
+            raise OutputError(f"{label}: {out} is the current folder or holds it; "
+                              + ("run from the folder above it" if rewrite else "name a new folder"))
         if os.path.ismount(p):
-            raise OutputError(f"--out: {out} is a mount point; name a new folder")
+            raise OutputError(f"{label}: {out} is a mount point; name a new folder")
         for home in _homes():
             if _holds(p, home):
-                raise OutputError(f"--out: {out} is the home folder or holds it; name a new folder "
+                raise OutputError(f"{label}: {out} is the home folder or holds it; name a new folder "
                                   f"(not replaced, even with --force)")
     given = [Path(os.path.abspath(i)) for i in _CONTEXT["inputs"]]
     for inp in dict.fromkeys(given + input_closure(_CONTEXT["inputs"])):   # as given (a link is one) and resolved
@@ -460,22 +464,22 @@ def check_out(out: str | Path, force: bool | None = None, *, rewrite: bool = Fal
             continue  # the folder rewritten keeps its files
         if _holds(p, inp):
             what = "is" if Path(os.path.realpath(inp)) == Path(os.path.realpath(p)) else "holds"
-            raise OutputError(f"--out: {out} {what} the input {inp}; name another folder "
+            raise OutputError(f"{label}: {out} {what} the input {inp}; name another folder "
                               f"(inputs are never replaced, even with --force)")
         if exists and os.path.isdir(inp) and _holds(Path(os.path.realpath(inp)), p) and foreign_entries(p) != []:
-            raise OutputError(f"--out: {out} is inside the input folder {inp} and holds files balancecam did not "
+            raise OutputError(f"{label}: {out} is inside the input folder {inp} and holds files balancecam did not "
                               f"write; name another folder (never replaced, even with --force)")
     for anc in p.parents:
         if anc.exists() and not anc.is_dir():
-            raise OutputError(f"--out: {out} is below {anc}, which is a file, not a folder")
+            raise OutputError(f"{label}: {out} is below {anc}, which is a file, not a folder")
         if anc.is_dir():
             break
     if rewrite:
         if is_link or not os.path.isdir(p):
-            raise OutputError(f"--out: {out} is not a folder")
+            raise OutputError(f"{label}: {out} is not a folder")
         return p
     if exists and force and not is_link and p.parent == Path(p.anchor) and foreign_entries(p) != []:
-        raise OutputError(f"--out: {out} is a top-level folder of the file system; name a new folder "
+        raise OutputError(f"{label}: {out} is a top-level folder of the file system; name a new folder "
                           f"(not replaced, even with --force)")
     if not force and _refusal(p, out):
         # a concurrent run may be swapping ``out`` right now: decide again under the parent lock
@@ -645,7 +649,7 @@ def _swap(pfd: int, tmp: Path, out: Path, force: bool, rewrite) -> None:
     parent = out.parent
     if rewrite is not None:
         if _signature(out) != rewrite:
-            raise OutputError(f"--out: {out} changed while it was rewritten; left as it was (run again)")
+            raise OutputError(f"{out} changed while it was rewritten; left as it was (run again)")
     elif not os.path.lexists(out):
         try:
             done = rename2(pfd, tmp.name, out.name, RENAME_NOREPLACE)
@@ -719,7 +723,7 @@ def _copy_into(src: Path, dst: Path) -> set[str]:
         elif stat.S_ISREG(st.st_mode):
             shutil.copy2(s, d, follow_symlinks=False)
         else:
-            raise OutputError(f"--out: {src} holds {rel}, which is not a file, folder or link; not rewritten")
+            raise OutputError(f"{src} holds {rel}, which is not a file, folder or link; not rewritten")
         copied.add(rel.as_posix())
     return copied
 
@@ -740,14 +744,14 @@ def _write_manifest(tmp: Path, out: Path, listed=None) -> None:
     (tmp / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n")
 
 
-def _os_error(exc: OSError, out) -> OutputError:
+def _os_error(exc: OSError, out, label="--out") -> OutputError:
     where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
     reason = exc.strerror or exc.__class__.__name__
-    return OutputError(f"--out: {out}: cannot write{where}: {reason}")
+    return OutputError(f"{label}: {out}: cannot write{where}: {reason}")
 
 
 @contextlib.contextmanager
-def result_dir(out: str | Path, *, force: bool | None = None, rewrite: bool = False):
+def result_dir(out: str | Path, *, force: bool | None = None, rewrite: bool = False, label: str = "--out"):
     """Yield a fresh temporary folder next to ``out``; put it at ``out`` when the block succeeds.
 
     See the module docstring for the rules. On any exception the temporary
@@ -763,18 +767,20 @@ def result_dir(out: str | Path, *, force: bool | None = None, rewrite: bool = Fa
         Rewrite the existing folder ``out``: the temporary folder starts as a
         copy of it (links copied as links), and the new manifest lists what was
         ours before and what the block wrote.
+    label : str
+        How messages name ``out`` (default ``--out``; ``report`` says ``DESIGN_DIR``).
     """
     force = _CONTEXT["force"] if force is None else force
     given = out
     interrupt.uncommitted()
-    out = check_out(out, force, rewrite=rewrite)
+    out = check_out(out, force, rewrite=rewrite, label=label)
     parent = out.parent
     try:
         parent.mkdir(parents=True, exist_ok=True)
         mode = 0o777 & ~_umask()
         pfd = os.open(parent, os.O_RDONLY | os.O_DIRECTORY)
     except OSError as exc:
-        raise _os_error(exc, given) from None
+        raise _os_error(exc, given, label) from None
     lfd = None
     tmp = None
     before = None
@@ -803,7 +809,7 @@ def result_dir(out: str | Path, *, force: bool | None = None, rewrite: bool = Fa
         if tmp is not None:
             shutil.rmtree(tmp, ignore_errors=True)
         if isinstance(exc, OSError):
-            raise _os_error(exc, given) from None
+            raise _os_error(exc, given, label) from None
         raise
     try:
         try:
@@ -823,7 +829,7 @@ def result_dir(out: str | Path, *, force: bool | None = None, rewrite: bool = Fa
         except BaseException as exc:
             shutil.rmtree(tmp, ignore_errors=True)
             if isinstance(exc, OSError):
-                raise _os_error(exc, given) from None
+                raise _os_error(exc, given, label) from None
             raise
     finally:
         os.close(lfd)

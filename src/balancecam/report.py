@@ -663,7 +663,7 @@ def update_report(folder, *, html: bool = True) -> list[tuple[Path, list[str]]]:
     for d in targets:
         read_report_record(d)
     done = []
-    with result_dir(folder, rewrite=True) as tmp:
+    with result_dir(folder, rewrite=True, label="DESIGN_DIR") as tmp:
         for d in targets:
             rel = d.relative_to(folder)
             done.append((d, write_report(tmp / rel, html=html)))

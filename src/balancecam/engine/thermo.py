@@ -285,9 +285,9 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
                 hr = rad * (T * T + tw * tw) * (T + tw)
                 q = (hc + hr) * (T - tw) * area[i - 1] * dt
             p = (2.0 * (qf_l[i] - q) + p * num_l[i]) / den_l[i]
-            if not 0.0 < p * vl[i] / (mass * R) <= MAX_GAS_TEMPERATURE_K:  # not a gas any more
-                raise _nonphysical(p * vl[i] / (mass * R), float(theta_deg[i]), qf, mass, vl[i - 1], v, gamma, R,
-                                   charge_temperature_K, ht)
+            if not (mass > 0.0 and 0.0 < p * vl[i] / (mass * R) <= MAX_GAS_TEMPERATURE_K):  # not a gas any more
+                raise _nonphysical(p * vl[i] / (mass * R) if mass > 0.0 else math.nan, float(theta_deg[i]), qf, mass,
+                                   vl[i - 1], v, gamma, R, charge_temperature_K, ht)
         if k > n:
             p_out[i] = p
             q_out[i] = q
@@ -304,28 +304,28 @@ def _nonphysical(T, theta, fuel_heat_J, mass, volume, volumes, gamma, R, charge_
     -----
     Three causes, tested in turn:
 
-    1. the fuel heat of a cycle, :math:`\\Delta T = \\sum\\delta Q_f / (m c_v)` with
-       :math:`c_v = R/(\\gamma-1)`, alone heats the trapped charge past the
-       limit: ``engine.combustion.heating_value_J_kg`` (Eq. 66, 88);
-    2. the charge is too thin, density below :data:`MIN_CHARGE_DENSITY_KG_M3`,
+    1. the charge is too thin, density below :data:`MIN_CHARGE_DENSITY_KG_M3`,
        so the wall heat of one step (Eq. 89–98, explicit in the step) exceeds
        its energy: ``engine.gas_exchange.intake_pressure_Pa`` (Eq. 61);
+    2. the fuel heat of a cycle, :math:`\\Delta T = \\sum\\delta Q_f / (m c_v)` with
+       :math:`c_v = R/(\\gamma-1)`, alone heats the trapped charge past the
+       limit: ``engine.combustion.heating_value_J_kg`` (Eq. 66, 88);
     3. otherwise the cylinder is too small for its wall:
        ``engine.geometry.stroke_m`` when the stroke (swept volume over the
        piston area) is below :data:`MIN_STROKE_TO_BORE` bores, else
        ``engine.geometry.bore_m``.
     """
     state = f"the cylinder gas reaches {T:.3g} K at {theta:.1f}° crank (allowed (0, {MAX_GAS_TEMPERATURE_K:g}] K)"
+    rho = mass / volume
+    if not rho >= MIN_CHARGE_DENSITY_KG_M3:
+        return UserError(f"engine.gas_exchange.intake_pressure_Pa: {state}: the trapped charge is {rho:.3g} kg/m³, "
+                         f"too thin for its wall heat; the intake pressure is absolute, in Pa (idle: about 3e4)")
     cv = R / (gamma - 1.0)
     rise = float(np.sum(np.clip(fuel_heat_J, 0.0, None))) / (mass * cv)
     if charge_T + rise > MAX_GAS_TEMPERATURE_K:
         return UserError(f"engine.combustion.heating_value_J_kg: {state}: the fuel heat of one cycle raises the "
                          f"trapped charge by {rise:.3g} K; check the heating value (gasoline 44e6 J/kg), "
                          f"efficiency and air_fuel_ratio")
-    rho = mass / volume
-    if rho < MIN_CHARGE_DENSITY_KG_M3:
-        return UserError(f"engine.gas_exchange.intake_pressure_Pa: {state}: the trapped charge is {rho:.3g} kg/m³, "
-                         f"too thin for its wall heat; the intake pressure is absolute, in Pa (idle: about 3e4)")
     if ht is not None:
         bore = ht["bore_m"]
         stroke = float(np.ptp(volumes)) / (math.pi / 4.0 * bore * bore)
