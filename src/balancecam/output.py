@@ -15,7 +15,8 @@ Every command that writes files goes through :func:`result_dir`. The rules
    of the file system that is not a balancecam result.
 2. **Ours means listed.** A folder at ``--out`` is replaced only if it is a
    balancecam result: it holds the manifest :data:`MANIFEST` (command,
-   version, arguments, input hashes, the files written) and nothing that the
+   version, arguments, SHA-256 of the inputs and of the files a problem
+   refers to, the files written) and nothing that the
    manifest does not list; or it is empty; or (results written before the
    manifest existed) it holds only regular files with the exact names a
    command writes, including the full set of one command
@@ -171,8 +172,9 @@ def references(path: str | Path) -> list[Path]:
     Every string value of the document that names an existing path (relative
     to the file's folder, or absolute) counts, whatever its key (but
     ``name`` and ``description``): what a problem reads (``torque_csv``), a
-    study's problem and design folder. An unreadable or invalid file names
-    nothing (its reader reports it).
+    study's problem and design folder. The file's own folder and those above
+    it are not references (a string ``/`` or ``..``). An unreadable or
+    invalid file names nothing (its reader reports it).
     """
     p = Path(path)
     try:
@@ -191,8 +193,9 @@ def references(path: str | Path) -> list[Path]:
         q = Path(os.path.expanduser(s))
         q = q if q.is_absolute() else base / q
         with contextlib.suppress(OSError, ValueError):
-            if os.path.lexists(q):
-                out.append(Path(os.path.realpath(q)))
+            r = Path(os.path.realpath(q))
+            if os.path.lexists(q) and not (r == base or r in base.parents):  # "/" or ".." names no input
+                out.append(r)
     return out
 
 
@@ -593,7 +596,6 @@ def _clean_stale(parent: Path, name: str) -> list[str]:
     return removed
 
 
-_AT_FDCWD = -100
 RENAME_NOREPLACE = 1
 RENAME_EXCHANGE = 2
 
@@ -740,7 +742,10 @@ def _write_manifest(tmp: Path, out: Path, listed=None) -> None:
     files = sorted(f for f in set(listed) if f not in (MANIFEST, LOCK))
     manifest = {"balancecam": __version__, "command": _CONTEXT["command"], "argv": _CONTEXT["argv"],
                 "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-                "out": str(out), "inputs": input_hashes(_CONTEXT["inputs"]), "files": files}
+                "out": str(out), "inputs": input_hashes(_CONTEXT["inputs"]),
+                "references": input_hashes(r for t in _CONTEXT["inputs"] if Path(t).suffix.lower() == ".toml"
+                                           for r in references(t) if r.is_file()),
+                "files": files}
     (tmp / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n")
 
 
