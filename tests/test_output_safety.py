@@ -701,7 +701,7 @@ def test_pareto_points_and_workers_are_bounded(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-def test_a_lift_band_the_grid_cannot_resolve(tmp_path):
+def test_a_lift_band_too_wide_to_build(tmp_path):
     # max_harmonic = 0 with 2048 nodes: no progress for minutes at 1.1 GB
     text = (PROBLEMS / "gx120_optimal.toml").read_text()
     text = text.replace("\nnodes = 96 ", "\nnodes = 2048 ").replace("\nmax_harmonic = 4 ", "\nmax_harmonic = 0 ")
