@@ -18,6 +18,7 @@ from ._plotting import pyplot
 from .bench import phase_sensitivity
 from .errors import UserError
 from .export import export_cam, write_cam_png
+from .flywheel_study import plot_transients
 from .output import write_csv, write_json
 
 VELOCITY_COLUMNS = ("crank_angle_deg", "engine_torque_Nm", "mechanism_torque_Nm", "omega_stock_rad_s",
@@ -112,7 +113,7 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
     """
     out = Path(out)
     files = []
-    formats = ("csv", "spring") + (("dxf", "svg", "pdf") if cut_files else ())
+    formats = ("csv", "spring") + (("dxf", "svg", "step", "pdf") if cut_files else ())
     spring = dict(record["spring"])
     cfg = problem.mechanism.cam
     try:
@@ -128,11 +129,12 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
         res = export_cam(out, mech.lift, mech.base_radius_m, mech.roller_radius_m, mech.offset_m, mech.gear_ratio,
                          spring=spring, formats=("csv", "spring"))
         files += res["files"]
-        record["export"] = {"files": res["files"], "skipped": "dxf, svg, pdf", "reason": str(exc)}
+        record["export"] = {"files": res["files"], "skipped": "dxf, svg, step, pdf", "reason": str(exc)}
     write_csv(out / "velocity.csv", velocity_table(ev))
     files.append("velocity.csv")
     if plots:
         files += plot_design(out, problem, mech, ev, drawing=res.get("cam_drawing"))
+        files += plot_transients(out, record)
     record["files"] = sorted(set(files + ["design.json"]))
     write_json(out / "design.json", record)
     return record["files"]

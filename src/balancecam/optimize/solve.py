@@ -22,9 +22,12 @@ from ..design import Mechanism, evaluate, gear_inertia, mechanism_from_problem
 from ..dynamics import periodic_speed
 from ..engine.model import run_engine
 from ..errors import UserError
+from ..flywheel import with_added_inertia
 from ..mechanism import follower_effective_mass, guide_friction_factor
 from .bound import BoundResult, convex_bound, spring_energy_capacity
+from .spectral_bound import family_caps, spectral_bound
 from .config import VARIABLES, DesignConfig
+from .goal import flywheel_variable, nlp_goal
 from .lift import ConstructionLift, LiftBasis, NodeLift, fit_nodes
 from .nlp import (SCALAR_VARIABLES, SOLVERS, EngineTorque, Envelope, NLPResult, NLPSettings, Scenario, Variable, _band,
                   full_coefficients, solve as nlp_solve)
@@ -99,6 +102,7 @@ def design_variables(problem) -> dict[str, Variable]:
         raise UserError(f"design.variables.wire_diameter_m: bounds [{w.lower:g}, {w.upper:g}] m miss the "
                         f"{problem.mechanism.spring.material} data range [{d_lo:g}, {d_hi:g}] m")
     out["wire_diameter_m"] = dataclasses.replace(w, lower=lo, upper=hi, value=min(max(w.value, lo), hi))
+    out["flywheel_inertia_kg_m2"] = flywheel_variable(problem, out["flywheel_inertia_kg_m2"])  # [flywheel] bounds
     return out
 
 
@@ -149,19 +153,27 @@ def with_overrides(env: Envelope, overrides: dict | None) -> Envelope:
 _BOUNDS: dict = {}
 
 
-def bound_for(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings, omega_max: float) -> BoundResult:
-    """The convex relaxation over the variable box (see :mod:`.bound`).
+def bound_for(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSettings, omega_max: float,
+              check_engine: EngineTorque | None = None) -> BoundResult:
+    """The convex relaxation over the variable box (see :mod:`.bound`), with the spectral bound beside it.
 
-    Kept per process by its inputs: the discrete candidates hold ``d`` and
-    ``Na`` inside the same box, so their bound is the continuous problem's.
+    The spectral bound (:mod:`.spectral_bound`) is computed on ``check_engine``'s
+    grid — the checking simulation's, whose residual the record reports —
+    or on the NLP's when it is None. Kept per process by its inputs: the
+    discrete candidates hold ``d`` and ``Na`` inside the same box, so their
+    bound is the continuous problem's.
     """
-    box = {name: (v.lower, v.upper) for name, v in sorted(variables.items())}  # the bound reads the box only
-    key = hashlib.sha1(pickle.dumps((engine, env, box, settings.lift_lower_m, settings.lift_upper_m, omega_max),
-                                    protocol=4)).hexdigest()
+    box = {name: (v.lower, v.upper, v.value if v.fixed else None) for name, v in sorted(variables.items())}
+    key = hashlib.sha1(pickle.dumps((engine, env, box, settings.lift_lower_m, settings.lift_upper_m, settings.nodes,
+                                     settings.family, omega_max, check_engine), protocol=4)).hexdigest()
     if key not in _BOUNDS:
         if len(_BOUNDS) > 16:
             _BOUNDS.clear()
-        _BOUNDS[key] = _bound(engine, env, variables, settings, omega_max)
+        res = _bound(engine, env, variables, settings, omega_max)
+        grid = check_engine if check_engine is not None else engine
+        res.spectral = spectral_bound(grid.theta_rad, grid.T0, grid.T1, grid.T2, grid.omega_mean_rad_s,
+                                      family_caps(grid, env, variables, settings))
+        _BOUNDS[key] = res
     return _BOUNDS[key]
 
 
@@ -243,13 +255,17 @@ def operating_points(problem, step_deg: float) -> list[tuple[str, float, object]
             raise UserError(f"design.scenarios[{i}].speed_rpm: a measured torque (engine.source = \"csv\") is only "
                             f"known at engine.speed_rpm = {eng.speed_rpm:g} rpm, got {sc.speed_rpm:g}")
         cfg = dataclasses.replace(eng, speed_rpm=sc.speed_rpm)
+        if sc.intake_pressure_Pa is not None or sc.load is not None:  # the scenario's own load replaces the engine's
+            cfg = dataclasses.replace(cfg, load=sc.load)
         if sc.intake_pressure_Pa is not None:
             cfg = dataclasses.replace(cfg, gas_exchange=dataclasses.replace(cfg.gas_exchange,
                                                                             intake_pressure_Pa=sc.intake_pressure_Pa))
         if sc.ignition_advance_deg is not None:
             cfg = dataclasses.replace(cfg, combustion=dataclasses.replace(cfg.combustion,
                                                                           ignition_advance_deg=sc.ignition_advance_deg))
-        out.append((sc.name or f"{sc.speed_rpm:g} rpm", sc.weight, run_engine(cfg, base_dir=problem.base_dir)))
+        key = f"design.scenarios[{i}].load" if sc.load is not None else "engine.load"
+        out.append((sc.name or f"{sc.speed_rpm:g} rpm", sc.weight, run_engine(cfg, base_dir=problem.base_dir,
+                                                                             load_key=key)))
     return out
 
 
@@ -330,7 +346,8 @@ def nlp_inputs(problem, overrides: dict | None = None, progress: bool = False) -
             for (name, weight, _), e in zip(points, engines) for ph in phases]
     return NLPInputs(points, cycle, phases, engines[0], engines, with_overrides(base, overrides),
                      with_overrides(base, {k: v for k, v in (overrides or {}).items() if k not in params}), params,
-                     design_variables(problem), nlp_settings(design, cycle.gear_ratio, progress), scen)
+                     design_variables(problem),
+                     dataclasses.replace(nlp_settings(design, cycle.gear_ratio, progress), goal=nlp_goal(problem)), scen)
 
 
 def prepare(problem, overrides: dict | None = None) -> None:
@@ -374,14 +391,18 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
         inp.points, inp.cycle, inp.phases, inp.engine, inp.env, inp.env_nlp, inp.parameters, inp.variables,
         inp.settings, inp.scenarios)
     bounds = []
-    log(f"[{problem.name}] convex bound (cvxpy/Clarabel) for {len(points)} operating point(s) ...")
-    for e in inp.engines:
+    log(f"[{problem.name}] lower bounds (convex relaxation, cvxpy/Clarabel; spectral) for {len(points)} "
+        f"operating point(s) ...")
+    for (_, _, cyc), e in zip(points, inp.engines):
         I = e.inertia_kg_m2 + env.added_inertia_kg_m2
         stock = periodic_speed(e.theta_rad, lambda t, w, e=e: e.torque(w), I, e.omega_mean_rad_s)
-        bounds.append(bound_for(e, env, variables, settings, float(stock.omega_rad_s.max())))
+        bounds.append(bound_for(e, env, variables, settings, float(stock.omega_rad_s.max()),
+                                check_engine=nlp_engine(cyc, math.degrees(cyc.step_rad))))
     bnd = bounds[0]
-    log(f"[{problem.name}] lower bound on residual speed std: {bnd.lower_bound_velocity_std_rad_s:.4g} rad/s "
-        f"({bnd.status}, spring capacity {bnd.energy_capacity_J:.1f} J)")
+    spec = bnd.spectral
+    log(f"[{problem.name}] lower bound on residual speed std: {bnd.certified_velocity_std_rad_s:.4g} rad/s "
+        f"(spectral {spec.lower_bound_velocity_std_rad_s:.4g} rad/s, {spec.status}; convex relaxation "
+        f"{bnd.lower_bound_velocity_std_rad_s:.4g} rad/s, {bnd.status}, spring capacity {bnd.energy_capacity_J:.1f} J)")
     start = init or warm_start(bnd, eng, env, variables, settings)
     log(f"[{problem.name}] NLP: {len(scen)} scenario(s) x {eng.theta_rad.size} crank points, "
         f"{settings.nodes} lift nodes (IPOPT) ...")
@@ -393,6 +414,10 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
     records = []
     if res.status == "optimal":
         mech = mechanism_from_result(problem, res, cycle.gear_ratio)
+        # the design's flywheel change is the engine's: checked with it, stock and bare included
+        fly = float(res.x["flywheel_inertia_kg_m2"][0])
+        points = [(name, weight, with_added_inertia(cyc, fly)) for name, weight, cyc in points]
+        cycle = points[0][2]
         limits = dataclasses.replace(problem.design.constraints, **(overrides or {}))
         log(f"[{problem.name}] verifying at {math.degrees(cycle.step_rad):g}° ...")
         k = 0
@@ -409,7 +434,7 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                                 "residual_to_stock_ratio": m["residual_velocity_std_rad_s"] / m["stock_velocity_std_rad_s"],
                                 "nlp_velocity_std_rad_s": math.sqrt(max(res.out[f"variance_{k}"], 0.0)),
                                 "friction_loss_J_per_cycle": m["friction_loss_J_per_cycle"],
-                                "lower_bound_velocity_std_rad_s": b.lower_bound_velocity_std_rad_s,
+                                "lower_bound_velocity_std_rad_s": b.certified_velocity_std_rad_s,
                                 "min_contact_force_N": evj.constraints["min_contact_force_N"]["value"],
                                 "all_constraints_satisfied": all(c["satisfied"] for c in evj.constraints.values()),
                                 "violated": [n for n, c in evj.constraints.items() if not c["satisfied"]]})
