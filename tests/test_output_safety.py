@@ -581,6 +581,19 @@ def test_non_physical_gas_states_name_their_key(tmp_path, old, new, key):
     refused(["simulate", p, "--out", tmp_path / "o"], f"{key}:")
 
 
+def test_no_trapped_gas_is_named_not_divided_by(tmp_path):
+    # manifold pressures of 5e-324 Pa trap a mass that underflows to 0 kg: a ZeroDivisionError in the
+    # wall-heat step before the state check, which simulate turned into a line naming no key
+    text = (PROBLEMS / "gx120_idle.toml").read_text()
+    for old in ("intake_pressure_Pa = 30000.0", "exhaust_pressure_Pa = 101325.0"):
+        assert old in text
+        text = text.replace(old, old.split("=")[0] + "= 5e-324")
+    p = tmp_path / "p.toml"
+    p.write_text(text)
+    line = refused(["simulate", p, "--out", tmp_path / "o"], "intake_pressure_Pa:")
+    assert "no gas is trapped" in line and "division" not in line
+
+
 def test_deeply_nested_arrays(tmp_path, design):
     # a RecursionError from 5000 nested arrays
     p = tmp_path / "p.toml"

@@ -33,10 +33,15 @@ from .cycles import forward_distance_deg
 ANNAND_RADIATION_CONSTANT = 4.25e-9
 
 MAX_GAS_TEMPERATURE_K = 5000.0
-"""Hottest cylinder gas the model accepts [K]. The air-property fits of Eq. 93 and 95 turn negative
-at 5730 K and 5990 K (the heat-transfer coefficient then has a negative base to the power 0.7), and
-dissociation keeps a real SI engine's gas below about 3000 K; a state outside (0, 5000] K comes from
-a non-physical input, named by :func:`_nonphysical`."""
+"""Hottest cylinder gas the model accepts in the cycle it returns [K]. The air-property fits of
+Eq. 93 and 95 turn negative at 5730 K and 5990 K (the heat-transfer coefficient then has a negative
+base to the power 0.7), and dissociation keeps a real SI engine's gas below about 3000 K; a state
+outside (0, 5000] K comes from a non-physical input, named by :func:`_nonphysical`."""
+#: The first of the two passes of :func:`single_zone_cycle` starts from a guess (the exhaust pressure
+#: at θ = 0 with the charge temperature): a combustion straddling θ = 0 (a two-stroke firing at 360°)
+#: heats too small a charge there, and a valid two-stroke (tests/test_init.py's) reaches 5705 K in it
+#: and 2005 K in the cycle returned. That pass is held only to a positive temperature, its fits
+#: evaluated at no more than :data:`MAX_GAS_TEMPERATURE_K`; the returned pass to the full range.
 #: Trapped-charge density below which a non-physical state is put down to the intake pressure [kg/m³]
 #: (a thousandth of atmospheric air's 1.2 kg/m³).
 MIN_CHARGE_DENSITY_KG_M3 = 1.2e-3
@@ -316,19 +321,23 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
             if was_open:  # valves just closed at the previous grid point: trap the charge (Eq. 60)
                 mass = p * vl[i - 1] / (R * charge_temperature_K)
                 was_open = False
+            if not mass > 0.0:  # nothing trapped (a pressure that underflows): named, not divided by
+                raise _nonphysical(math.nan, float(theta_deg[i]), qf, mass, vl[i - 1], v, gamma, R,
+                                   charge_temperature_K, ht)
             q = 0.0
             if ht is not None:
                 T = p * vl[i - 1] / (mass * R)
+                tf = T if T <= MAX_GAS_TEMPERATURE_K else MAX_GAS_TEMPERATURE_K  # above it in the first pass only
                 rho = mass / vl[i - 1]
-                mu = 7.457e-6 + 4.1547e-8 * T - 7.4793e-12 * T * T
-                kc = 6.1944e-3 + 7.3814e-5 * T - 1.2491e-8 * T * T
+                mu = 7.457e-6 + 4.1547e-8 * tf - 7.4793e-12 * tf * tf
+                kc = 6.1944e-3 + 7.3814e-5 * tf - 1.2491e-8 * tf * tf
                 hc = kc * a_nu * (rho * vp * bore / mu) ** 0.7 / bore
                 hr = rad * (T * T + tw * tw) * (T + tw)
                 q = (hc + hr) * (T - tw) * area[i - 1] * dt
             p = (2.0 * (qf_l[i] - q) + p * num_l[i]) / den_l[i]
-            if not (mass > 0.0 and 0.0 < p * vl[i] / (mass * R) <= MAX_GAS_TEMPERATURE_K):  # not a gas any more
-                raise _nonphysical(p * vl[i] / (mass * R) if mass > 0.0 else math.nan, float(theta_deg[i]), qf, mass,
-                                   vl[i - 1], v, gamma, R, charge_temperature_K, ht)
+            if not 0.0 < p * vl[i] / (mass * R) <= (MAX_GAS_TEMPERATURE_K if k > n else math.inf):
+                raise _nonphysical(p * vl[i] / (mass * R), float(theta_deg[i]), qf, mass, vl[i - 1], v, gamma, R,
+                                   charge_temperature_K, ht)  # not a gas any more
         if k > n:
             p_out[i] = p
             q_out[i] = q
@@ -356,7 +365,8 @@ def _nonphysical(T, theta, fuel_heat_J, mass, volume, volumes, gamma, R, charge_
        piston area) is below :data:`MIN_STROKE_TO_BORE` bores, else
        ``engine.geometry.bore_m``.
     """
-    state = f"the cylinder gas reaches {T:.3g} K at {theta:.1f}° crank (allowed (0, {MAX_GAS_TEMPERATURE_K:g}] K)"
+    state = (f"the cylinder gas reaches {T:.3g} K at {theta:.1f}° crank (allowed (0, {MAX_GAS_TEMPERATURE_K:g}] K)"
+             if mass > 0.0 else f"no gas is trapped at {theta:.1f}° crank (a trapped mass of {mass:.3g} kg)")
     rho = mass / volume
     if not rho >= MIN_CHARGE_DENSITY_KG_M3:
         return UserError(f"engine.gas_exchange.intake_pressure_Pa: {state}: the trapped charge is {rho:.3g} kg/m³, "
