@@ -355,6 +355,40 @@ def test_sigint_stops_pareto_workers_without_tracebacks(very_coarse, tmp_path):
     assert not out.exists() and leftovers(tmp_path, "front") == []
 
 
+def test_the_handler_is_in_place_before_numpy_loads():
+    # a Ctrl-C in the first 0.6 s of a run (numpy loading with the command line) printed a traceback
+    code = "import sys, balancecam.cli; sys.exit(int('numpy' in sys.modules))"
+    assert subprocess.run([sys.executable, "-c", code], timeout=60).returncode == 0
+
+
+def test_an_interrupt_in_string_code_is_raised_after_it(tmp_path):
+    # a Ctrl-C inside exec("...") (scipy and numpy.f2py run such code while they load): CPython marked the
+    # KeyboardInterrupt leaving it as unhandled, and `python -m balancecam`, having returned 130, died by
+    # SIGINT (-2) at exit
+    script = tmp_path / "s.py"
+    script.write_text("import os, signal\nfrom balancecam import interrupt\ninterrupt.install()\ng = {}\n"
+                      "try:\n    exec('import os, signal\\nos.kill(os.getpid(), signal.SIGINT)\\nran = 1', g)\n"
+                      "    len('the first call after it')\n"
+                      "except KeyboardInterrupt:\n    print('caught', g.get('ran'))\n")   # and ends: exit 0
+    p = subprocess.run([sys.executable, script], capture_output=True, text=True, timeout=60)
+    assert (p.returncode, p.stdout) == (0, "caught 1\n"), (p.returncode, p.stdout, p.stderr[-1000:])
+
+
+def test_an_interrupt_a_library_turned_into_its_own_error(tmp_path, monkeypatch):
+    # a Ctrl-C while scipy loads a pybind11 module: "ImportError: initialization failed", a traceback, exit 1
+    from balancecam import interrupt
+    from balancecam.commands import simulate
+
+    def interrupted_import(args):
+        interrupt._STATE["requested"] = True   # what the handler records before the library's error replaces it
+        raise ImportError("initialization failed")
+
+    monkeypatch.setattr(simulate, "run", interrupted_import)
+    rc, _, err = run(["simulate", TWO_STROKE, "--out", tmp_path / "o"])
+    assert rc == 130 and "Traceback" not in err and err.strip().splitlines()[-1] == "balancecam simulate: interrupted"
+    assert not (tmp_path / "o").exists()
+
+
 def test_an_interrupt_a_library_swallowed_stops_the_swap(tmp_path):
     from balancecam import interrupt
 

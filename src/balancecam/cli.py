@@ -24,7 +24,7 @@ import signal
 import sys
 import threading
 
-from . import __version__, commands, interrupt, output
+from . import __version__, commands, interrupt  # light: the SIGINT handler is in place before numpy loads
 from .errors import UserError
 
 
@@ -131,13 +131,25 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:  # while the commands were imported or the arguments parsed
         print("balancecam: interrupted", file=sys.stderr)
         return 130
+    except Exception:
+        if interrupt.requested():  # a Ctrl-C a library's import turned into its own error (pybind11: ImportError)
+            print("balancecam: interrupted", file=sys.stderr)
+            return 130
+        raise
     finally:
         interrupt.uninstall()
         if argv is None and threading.current_thread() is threading.main_thread():
             signal.signal(signal.SIGINT, signal.SIG_IGN)  # the program's end: a late Ctrl-C changes nothing
 
 
+def _interrupted(command: str) -> int:
+    print(f"balancecam {command}: interrupted", file=sys.stderr)
+    return 130
+
+
 def _run(argv) -> int:
+    from . import output  # here, not at the top: numpy's import is a second of Ctrl-C that main() handles
+
     parser = build_parser()
     args = parser.parse_args(argv)
     output.configure(command=args.command, force=getattr(args, "force", False), inputs=_inputs(parser, args),
@@ -146,26 +158,35 @@ def _run(argv) -> int:
         _empty_out(args)
         _swapped(args)
         return int(args.func(args) or 0)
-    except UserError as exc:
-        print(f"balancecam {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except OSError as exc:  # an input that cannot be read (permissions, a folder given for a file, ...)
-        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
-        print(f"balancecam {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
-        return 2
-    except MemoryError:
-        print(f"balancecam {args.command}: error: out of memory; reduce the table size, nodes or resolution",
-              file=sys.stderr)
-        return 1
-    except RecursionError:  # a reader's nesting limit (5000 nested arrays in a TOML or JSON file)
-        print(f"balancecam {args.command}: error: an input is nested too deeply to be read (thousands of "
-              f"nested arrays or tables); check the files given", file=sys.stderr)
-        return 2
     except KeyboardInterrupt:
-        print(f"balancecam {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted(args.command)
+    except Exception as exc:
+        if interrupt.requested():  # a library turned the Ctrl-C into its own error (pybind11: ImportError)
+            return _interrupted(args.command)
+        rc = _error(args.command, exc)
+        if rc is None:
+            raise
+        return rc
     finally:
         output.configure()
+
+
+def _error(command: str, exc: Exception) -> int | None:
+    """Print the one line of an error a command raised and return its exit status (None: a programming error)."""
+    if isinstance(exc, UserError):
+        line, rc = str(exc), 2
+    elif isinstance(exc, OSError):  # an input that cannot be read (permissions, a folder given for a file, ...)
+        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+        line, rc = f"{where}{exc.strerror or exc}", 2
+    elif isinstance(exc, MemoryError):
+        line, rc = "out of memory; reduce the table size, nodes or resolution", 1
+    elif isinstance(exc, RecursionError):  # a reader's nesting limit (5000 nested arrays in a TOML or JSON file)
+        line, rc = ("an input is nested too deeply to be read (thousands of nested arrays or tables); "
+                    "check the files given"), 2
+    else:
+        return None
+    print(f"balancecam {command}: error: {line}", file=sys.stderr)
+    return rc
 
 
 if __name__ == "__main__":  # pragma: no cover

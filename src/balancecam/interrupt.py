@@ -18,6 +18,13 @@ of one run) puts a SIGINT handler in place that
    wrapper returns to its caller (:func:`_hook`), so the interrupt reaches
    the caller instead of a failed solve's fallback.
 
+A Ctrl-C that lands in code compiled from a string (``exec``/``eval`` of a
+``str``, which scipy and numpy.f2py run while they load) is raised by the
+profile hook once that code has returned: CPython marks a
+``KeyboardInterrupt`` that leaves such code as unhandled, and a program that
+then ends by returning (``python -m balancecam`` does) kills itself by SIGINT
+at exit (a status of -2, not the 130 it returned).
+
 :func:`deferred` holds SIGINT back for the few system calls that put a result
 in place, so a Ctrl-C never lands between them; after them (:func:`committed`)
 a Ctrl-C is dropped: the run is done but for printing, and exiting 130 with a
@@ -27,13 +34,13 @@ new ``--out`` in place would say the opposite.
 from __future__ import annotations
 
 import contextlib
-import multiprocessing
 import os
 import signal
 import sys
 import threading
 
-_STATE = {"installed": False, "previous": None, "requested": False, "held": None, "pid": None, "committed": False}
+_STATE = {"installed": False, "previous": None, "requested": False, "held": None, "pid": None, "committed": False,
+          "pending": False}
 
 
 def _main_thread() -> bool:
@@ -54,7 +61,7 @@ def uninstall() -> None:
         signal.signal(signal.SIGINT, _STATE["previous"] or signal.default_int_handler)
         if sys.getprofile() is _hook:
             sys.setprofile(None)
-    _STATE.update(installed=False, previous=None, requested=False, held=None, committed=False)
+    _STATE.update(installed=False, previous=None, requested=False, held=None, committed=False, pending=False)
 
 
 def requested() -> bool:
@@ -70,9 +77,10 @@ def raise_if_requested() -> None:
 
 def stop_workers() -> None:
     """Kill this process's live ``multiprocessing`` children (the run's worker pool)."""
-    if _STATE["pid"] not in (None, os.getpid()):
+    mp = sys.modules.get("multiprocessing")  # not imported: no workers (and no import inside a signal handler)
+    if mp is None or _STATE["pid"] not in (None, os.getpid()):
         return
-    for child in multiprocessing.active_children():
+    for child in mp.active_children():
         with contextlib.suppress(OSError, ValueError, AttributeError):
             child.kill()
 
@@ -88,14 +96,33 @@ def _in_casadi(frame, event, arg) -> bool:
     return event == "c_return" and str(getattr(arg, "__module__", "")).startswith("casadi")
 
 
+def _in_string_code(frame) -> bool:
+    """True while code compiled from a string (``exec``/``eval`` of a ``str``) is on the stack.
+
+    The outermost frame does not count: ``python -c`` runs the program itself so.
+    """
+    while frame is not None:
+        if frame.f_code.co_filename == "<string>" and frame.f_back is not None:
+            return True
+        frame = frame.f_back
+    return False
+
+
 def _hook(frame, event, arg):
     """Profile hook armed by the handler: ``KeyboardInterrupt`` where CasADi returns to its caller.
 
     CasADi swallows the interrupt inside its C++ call; the first return from
     one of its Python wrappers (or a later call into it) after the handler is
-    where the caller would go on as if a solve had merely failed. CPython
-    removes a profile hook that raises, so it fires once.
+    where the caller would go on as if a solve had merely failed. An interrupt
+    the handler held back in string code (see the module notes) is raised at
+    the first event outside it. CPython removes a profile hook that raises, so
+    it fires once.
     """
+    if _STATE["pending"]:
+        if _in_string_code(frame):
+            return
+        _STATE["pending"] = False
+        raise KeyboardInterrupt
     if _in_casadi(frame, event, arg):
         raise KeyboardInterrupt
 
@@ -125,6 +152,9 @@ def _handler(signum, frame):
     _STATE["requested"] = True
     stop_workers()
     sys.setprofile(_hook)
+    if _in_string_code(frame):  # raised by the hook once that code has returned
+        _STATE["pending"] = True
+        return
     raise KeyboardInterrupt
 
 
