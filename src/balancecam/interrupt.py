@@ -18,12 +18,20 @@ of one run) puts a SIGINT handler in place that
    wrapper returns to its caller (:func:`_hook`), so the interrupt reaches
    the caller instead of a failed solve's fallback.
 
-A Ctrl-C that lands in code compiled from a string (``exec``/``eval`` of a
-``str``, which scipy and numpy.f2py run while they load) is raised by the
-profile hook once that code has returned: CPython marks a
-``KeyboardInterrupt`` that leaves such code as unhandled, and a program that
-then ends by returning (``python -m balancecam`` does) kills itself by SIGINT
-at exit (a status of -2, not the 130 it returned).
+A Ctrl-C that lands in a finalizer (a ``__del__`` or a weakref callback,
+where Python prints the exception and goes on; see :func:`_unraisable`) or
+in code compiled from a string (``exec``/``eval`` of a ``str``, which scipy
+and numpy.f2py run while they load) is raised by the profile hook once that
+code has returned. In string code because CPython marks a
+``KeyboardInterrupt`` that leaves it as unhandled, and a program that then
+ends by returning (``python -m balancecam`` does) kills itself by SIGINT at
+exit (a status of -2, not the 130 it returned).
+
+Before :func:`install` (the interpreter's start and the import of
+:mod:`balancecam.cli`, about 0.1 s) Python's own handler is in place: the run
+ends with a traceback and nothing written, or, should the Ctrl-C land in a
+finalizer there (once in 180 Ctrl-Cs sent in that window here), it goes on as
+if there had been none.
 
 :func:`deferred` holds SIGINT back for the few system calls that put a result
 in place, so a Ctrl-C never lands between them; after them (:func:`committed`)
@@ -40,7 +48,7 @@ import sys
 import threading
 
 _STATE = {"installed": False, "previous": None, "requested": False, "held": None, "pid": None, "committed": False,
-          "pending": False}
+          "pending": False, "unraisable": None}
 
 
 def _main_thread() -> bool:
@@ -51,8 +59,10 @@ def install() -> None:
     """Use :func:`_handler` for SIGINT until :func:`uninstall` (main thread only; otherwise nothing)."""
     if not _main_thread() or _STATE["installed"]:
         return
-    _STATE.update(installed=True, previous=signal.getsignal(signal.SIGINT), requested=False, pid=os.getpid())
+    _STATE.update(installed=True, previous=signal.getsignal(signal.SIGINT), requested=False, pid=os.getpid(),
+                  unraisable=sys.unraisablehook)
     signal.signal(signal.SIGINT, _handler)
+    sys.unraisablehook = _unraisable
 
 
 def uninstall() -> None:
@@ -61,7 +71,10 @@ def uninstall() -> None:
         signal.signal(signal.SIGINT, _STATE["previous"] or signal.default_int_handler)
         if sys.getprofile() is _hook:
             sys.setprofile(None)
-    _STATE.update(installed=False, previous=None, requested=False, held=None, committed=False, pending=False)
+        if sys.unraisablehook is _unraisable:
+            sys.unraisablehook = _STATE["unraisable"] or sys.__unraisablehook__
+    _STATE.update(installed=False, previous=None, requested=False, held=None, committed=False, pending=False,
+                  unraisable=None)
 
 
 def requested() -> bool:
@@ -108,6 +121,22 @@ def _in_string_code(frame) -> bool:
     return False
 
 
+def _unraisable(unraisable) -> None:
+    """``sys.unraisablehook`` for the run: the handler's ``KeyboardInterrupt`` raised inside a finalizer.
+
+    A signal handler runs wherever the interpreter is, a ``__del__`` or a
+    weakref callback too (importlib's module locks have one, so any import
+    is such a place); Python prints an exception raised there and goes on.
+    The interrupt is raised instead by the profile hook at the next event.
+    Anything else goes to the hook that was there before.
+    """
+    if isinstance(unraisable.exc_value, KeyboardInterrupt) and _STATE["requested"]:
+        _STATE["pending"] = True
+        sys.setprofile(_hook)
+        return
+    (_STATE["unraisable"] or sys.__unraisablehook__)(unraisable)
+
+
 def _hook(frame, event, arg):
     """Profile hook armed by the handler: ``KeyboardInterrupt`` where CasADi returns to its caller.
 
@@ -119,7 +148,7 @@ def _hook(frame, event, arg):
     it fires once.
     """
     if _STATE["pending"]:
-        if _in_string_code(frame):
+        if frame.f_globals.get("__name__") == __name__ or _in_string_code(frame):  # not in the handlers themselves
             return
         _STATE["pending"] = False
         raise KeyboardInterrupt
