@@ -129,7 +129,7 @@ def test_a_folder_inside_an_input_folder(tmp_path):
     refused(["export", d, "--out", d / "mine", "--force"], "inside the input folder")
     assert tree(d) == before
     for _ in range(2):
-        rc, _, err = run(["export", d])
+        rc, _, err = run(["export", d, "--format", "dxf"])
         assert rc == 0 and (d / "export" / "cam.dxf").is_file(), err
 
 
@@ -213,14 +213,14 @@ def test_top_level_folder_is_never_replaced_by_force():
 def test_user_notes_in_a_result_folder_are_kept(design, tmp_path):
     # add NOTES.txt to a folder with a manifest and re-run into it: the notes were gone
     out = tmp_path / "out"
-    rc, _, err = run(["export", design, "--out", out])
+    rc, _, err = run(["export", design, "--format", "csv", "--out", out])
     assert rc == 0, err
     (out / "NOTES.txt").write_text("measured on the bench\n")
     before = tree(out)
-    line = refused(["export", design, "--out", out], "NOTES.txt")
+    line = refused(["export", design, "--format", "csv", "--out", out], "NOTES.txt")
     assert "not a balancecam result folder" in line
     assert tree(out) == before
-    rc, _, err = run(["export", design, "--out", out, "--force"])   # --force names the loss and takes it
+    rc, _, err = run(["export", design, "--format", "csv", "--out", out, "--force"])   # --force takes the loss
     assert rc == 0 and not (out / "NOTES.txt").exists(), err
 
 
@@ -372,6 +372,24 @@ def test_an_interrupt_in_string_code_is_raised_after_it(tmp_path):
                       "except KeyboardInterrupt:\n    print('caught', g.get('ran'))\n")   # and ends: exit 0
     p = subprocess.run([sys.executable, script], capture_output=True, text=True, timeout=60)
     assert (p.returncode, p.stdout) == (0, "caught 1\n"), (p.returncode, p.stdout, p.stderr[-1000:])
+
+
+def test_an_interrupt_in_a_finalizer_is_raised_after_it():
+    # a Ctrl-C in a __del__ or a weakref callback (importlib's module locks: any import): Python printed
+    # "Exception ignored in" and the run went on
+    from balancecam import interrupt
+
+    class Finalized:
+        def __del__(self):
+            os.kill(os.getpid(), signal.SIGINT)
+
+    interrupt.install()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            Finalized()                      # finalized at once: the handler raises inside __del__
+            len("the first call after it")
+    finally:
+        interrupt.uninstall()
 
 
 def test_an_interrupt_a_library_turned_into_its_own_error(tmp_path, monkeypatch):
