@@ -17,6 +17,19 @@ from balancecam.output import MANIFEST, read_csv
 DESIGN = Path(__file__).resolve().parents[1] / "results" / "gx120_optimal"
 
 
+def design_copy(folder: Path, every: int = 10) -> Path:
+    """DESIGN's design.json and every ``every``-th row of its profile.csv (1° rows) in ``folder``.
+
+    Every 10th row (36 rows, 10° apart) reads as the same cam in 0.05 s instead of the full table's 1 s
+    (the lift fit's least squares); for tests about where files go, not about the cam.
+    """
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "design.json").write_bytes((DESIGN / "design.json").read_bytes())
+    lines = (DESIGN / "profile.csv").read_text().splitlines()
+    (folder / "profile.csv").write_text("\n".join([lines[0], *lines[1::every]]) + "\n")
+    return folder
+
+
 def run(argv):
     """(exit status, stdout, stderr) of ``balancecam argv``; exceptions propagate (a traceback is a failure)."""
     out, err = io.StringIO(), io.StringIO()

@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 
 from balancecam.output import MANIFEST
 
-from _cli import DESIGN, check_outcome, resolved_out, run, tree
+from _cli import DESIGN, check_outcome, design_copy, resolved_out, run, tree
 
 ROOT = Path(__file__).resolve().parents[1]
 N = int(os.environ.get("BALANCECAM_FUZZ_EXAMPLES", "25"))
@@ -259,20 +259,17 @@ def out_cases(draw):
             "force": draw(st.booleans())}
 
 
-@FUZZ
-@given(out_cases())
-def test_fuzz_out_through_links(case):
-    """export DESIGN --out X [--force] for X among links, results, user folders, inputs, home and cwd."""
-    root = _case_dir()
-    cwd, home_env = os.getcwd(), os.environ.get("HOME")
-    try:
+_LINK_TEMPLATE = {}
+
+
+def _link_template() -> Path:
+    """The files every --out case starts from, made once (two exports) and copied for each case."""
+    if "root" not in _LINK_TEMPLATE:
+        root = _case_dir()
         (root / "work").mkdir()
         (root / "home").mkdir()
         (root / "home" / "thesis.tex").write_text("years\n")
-        d = root / "d"
-        d.mkdir()
-        for f in ("design.json", "profile.csv"):
-            shutil.copy(DESIGN / f, d / f)
+        d = design_copy(root / "d")
         for name in ("r", "r_notes"):
             rc, _, err = run(["export", d, "--format", "csv", "--out", root / name])
             assert rc == 0, err
@@ -280,8 +277,21 @@ def test_fuzz_out_through_links(case):
         (root / "u").mkdir()
         (root / "u" / "thesis.tex").write_text("mine\n")
         (root / "f.txt").write_text("file\n")
-        for link, target in (("dlink", "d"), ("ulink", "u"), ("rlink", "r")):
+        for link, target in (("dlink", "d"), ("ulink", "u"), ("rlink", "r")):   # relative: they copy as they are
             (root / link).symlink_to(target)
+        _LINK_TEMPLATE["root"] = root
+    return _LINK_TEMPLATE["root"]
+
+
+@FUZZ
+@given(out_cases())
+def test_fuzz_out_through_links(case):
+    """export DESIGN --out X [--force] for X among links, results, user folders, inputs, home and cwd."""
+    root = _case_dir()
+    cwd, home_env = os.getcwd(), os.environ.get("HOME")
+    try:
+        shutil.copytree(_link_template(), root, symlinks=True, dirs_exist_ok=True)
+        d = root / "d"
         os.environ["HOME"] = str(root / "home")
         os.chdir(root / "work")
         out = root / {"home": "home"}.get(case["out"], case["out"])

@@ -32,7 +32,7 @@ from hypothesis import strategies as st
 from balancecam import output
 from balancecam.output import MANIFEST, result_dir
 
-from _cli import DESIGN, error_lines, leftovers, run, tree
+from _cli import DESIGN, design_copy, error_lines, leftovers, run, tree
 from _coarse import VERY_COARSE, coarse_optimal_text
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,11 +46,7 @@ MEASURE = ["--teeth", 36, "--missing-teeth", 1, "--inertia-kg-m2", 0.01474, "--n
 
 @pytest.fixture
 def design(tmp_path):
-    d = tmp_path / "design"
-    d.mkdir()
-    for f in ("design.json", "profile.csv"):
-        shutil.copy(DESIGN / f, d / f)
-    return d
+    return design_copy(tmp_path / "design")
 
 
 def refused(argv, key, cmd=None):
@@ -93,8 +89,8 @@ def measured_problem(folder: Path, torque_csv: str) -> Path:
 def _design_result(folder: Path) -> Path:
     """A design folder as solve writes it: design.json, profile.csv and cam.dxf, listed in its manifest."""
     with result_dir(folder) as tmp:
-        for f in ("design.json", "profile.csv", "cam.dxf"):
-            shutil.copy(DESIGN / f, tmp / f)
+        design_copy(tmp)
+        shutil.copy(DESIGN / "cam.dxf", tmp / "cam.dxf")
     return folder
 
 
@@ -427,9 +423,11 @@ def test_an_interrupt_a_library_swallowed_stops_the_swap(tmp_path):
 
 @pytest.fixture(scope="module")
 def seed_folder(tmp_path_factory):
+    # the shipped result of `design-seed problems/gx120_seed_design.toml` (its 376 KB report.html is the
+    # issue's), copied: running design-seed here costs seconds of cut files and plots
     out = tmp_path_factory.mktemp("seed") / "seed"
-    rc, _, err = run(["design-seed", PROBLEMS / "gx120_seed_design.toml", "--out", out])
-    assert rc == 0, err
+    shutil.copytree(ROOT / "results" / "gx120_seed_design", out, symlinks=True)
+    assert output.is_result_folder(out)
     return out
 
 
@@ -760,9 +758,8 @@ def test_a_255_byte_name_works(tmp_path):
 def test_pareto_points_and_workers_are_bounded(tmp_path):
     # pareto --points 100000 was accepted
     for opt, v in (("--points", 100000), ("--points", 1), ("--workers", 100000), ("--workers", 0)):
-        p = subprocess.run([sys.executable, "-m", "balancecam", "pareto", str(PROBLEMS / "gx120_optimal.toml"),
-                            opt, str(v), "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
-        assert p.returncode == 2 and p.stderr.strip().startswith(f"balancecam pareto: error: {opt}"), p.stderr
+        line = refused(["pareto", PROBLEMS / "gx120_optimal.toml", opt, v, "--out", tmp_path / "o"], opt)
+        assert line.startswith(f"balancecam pareto: error: {opt}"), line
     assert not (tmp_path / "o").exists()
 
 
