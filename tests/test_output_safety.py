@@ -352,8 +352,16 @@ def test_sigint_stops_pareto_workers_without_tracebacks(very_coarse, tmp_path):
 
 
 def test_the_handler_is_in_place_before_numpy_loads():
-    # a Ctrl-C in the first 0.6 s of a run (numpy loading with the command line) printed a traceback
-    code = "import sys, balancecam.cli; sys.exit(int('numpy' in sys.modules))"
+    # a Ctrl-C in the first 0.6 s of a run (numpy loading with the command line) printed a traceback:
+    # the entry point (the console script's and python -m's) installs the handler before it imports the CLI
+    import tomllib
+
+    scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
+    assert scripts["balancecam"] == "balancecam.__main__:main"
+    code = ("import signal, sys\nseen = []\nclass Probe:\n    def find_spec(self, name, path=None, target=None):\n"
+            "        if name == 'numpy' and not seen:\n            seen.append(signal.getsignal(signal.SIGINT))\n"
+            "sys.meta_path.insert(0, Probe())\nimport balancecam.__main__\nfrom balancecam import interrupt\n"
+            "sys.exit(0 if seen == [interrupt._handler] else 1)\n")
     assert subprocess.run([sys.executable, "-c", code], timeout=60).returncode == 0
 
 

@@ -24,7 +24,7 @@ import signal
 import sys
 import threading
 
-from . import __version__, commands, interrupt  # light: the SIGINT handler is in place before numpy loads
+from . import __version__, commands, interrupt, output
 from .errors import UserError
 
 
@@ -148,8 +148,6 @@ def _interrupted(command: str) -> int:
 
 
 def _run(argv) -> int:
-    from . import output  # here, not at the top: numpy's import is a second of Ctrl-C that main() handles
-
     parser = build_parser()
     args = parser.parse_args(argv)
     output.configure(command=args.command, force=getattr(args, "force", False), inputs=_inputs(parser, args),

@@ -27,11 +27,12 @@ code has returned. In string code because CPython marks a
 ends by returning (``python -m balancecam`` does) kills itself by SIGINT at
 exit (a status of -2, not the 130 it returned).
 
-Before :func:`install` (the interpreter's start and the import of
-:mod:`balancecam.cli`, about 0.1 s) Python's own handler is in place: the run
-ends with a traceback and nothing written, or, should the Ctrl-C land in a
-finalizer there (once in 180 Ctrl-Cs sent in that window here), it goes on as
-if there had been none.
+The entry point (:mod:`balancecam.__main__`) installs the handler before it
+imports the command line. Before that, in the interpreter's own start (about
+0.04 s), Python's handler is in place: the run ends with a traceback and
+nothing written, or, should the Ctrl-C land in a finalizer there (seen once
+in about 180 Ctrl-Cs sent while that window was 0.1 s), it goes on as if
+there had been none.
 
 :func:`deferred` holds SIGINT back for the few system calls that put a result
 in place, so a Ctrl-C never lands between them; after them (:func:`committed`)
