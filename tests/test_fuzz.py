@@ -9,6 +9,7 @@ folder that holds user files and links.
 
 from __future__ import annotations
 
+import atexit
 import csv
 import io
 import json
@@ -262,10 +263,17 @@ def out_cases(draw):
 _LINK_TEMPLATE = {}
 
 
+def _template_dir() -> Path:
+    """A folder for files made once per session (removed when the session ends)."""
+    d = _case_dir()
+    atexit.register(shutil.rmtree, d, True)
+    return d
+
+
 def _link_template() -> Path:
     """The files every --out case starts from, made once (two exports) and copied for each case."""
     if "root" not in _LINK_TEMPLATE:
-        root = _case_dir()
+        root = _template_dir()
         (root / "work").mkdir()
         (root / "home").mkdir()
         (root / "home" / "thesis.tex").write_text("years\n")
@@ -327,9 +335,13 @@ def test_fuzz_problem_references(case):
     """simulate P.toml --out X: X never is nor holds the torque table P refers to (nor P), --force or not."""
     root = _case_dir()
     try:
-        rc, _, err = run(["measure", ROOT / "problems" / "measured" / "gx120_vr_run01.csv", "--teeth", 36,
-                          "--missing-teeth", 1, "--inertia-kg-m2", 0.01474, "--no-plots", "--out", root / "m1"])
-        assert rc == 0, err
+        if "m1" not in _LINK_TEMPLATE:   # a measure result, made once and copied for each case
+            m1 = _template_dir() / "m1"
+            rc, _, err = run(["measure", ROOT / "problems" / "measured" / "gx120_vr_run01.csv", "--teeth", 36,
+                              "--missing-teeth", 1, "--inertia-kg-m2", 0.01474, "--no-plots", "--out", m1])
+            assert rc == 0, err
+            _LINK_TEMPLATE["m1"] = m1
+        shutil.copytree(_LINK_TEMPLATE["m1"], root / "m1")
         pdir = root / case["problem_dir"]
         pdir.mkdir(parents=True, exist_ok=True)
         torque = root / case["torque"]
