@@ -37,11 +37,12 @@ MAX_GAS_TEMPERATURE_K = 5000.0
 Eq. 93 and 95 turn negative at 5730 K and 5990 K (the heat-transfer coefficient then has a negative
 base to the power 0.7), and dissociation keeps a real SI engine's gas below about 3000 K; a state
 outside (0, 5000] K comes from a non-physical input, named by :func:`_nonphysical`."""
-#: The first of the two passes of :func:`single_zone_cycle` starts from a guess (the exhaust pressure
-#: at θ = 0 with the charge temperature): a combustion straddling θ = 0 (a two-stroke firing at 360°)
-#: heats too small a charge there: a valid two-stroke (tests/test_init.py's) reached 5705 K in it (fits
-#: unclamped) and 2005 K in the cycle returned. That pass is held only to a positive temperature, its fits
-#: evaluated at no more than :data:`MAX_GAS_TEMPERATURE_K`; the returned pass to the full range.
+# The first of the two passes of :func:`single_zone_cycle` starts from a guess (the exhaust pressure
+# at θ = 0 with the charge temperature): a combustion straddling θ = 0 (a two-stroke firing at 360°)
+# heats too small a charge there: a valid two-stroke (tests/test_init.py's) reached 5705 K in it (fits
+# unclamped) and 2005 K in the cycle returned. That pass is held only to a positive temperature, its fits
+# evaluated at no more than MAX_GAS_TEMPERATURE_K; the returned pass to the full range.
+
 #: Trapped-charge density below which a non-physical state is put down to the intake pressure [kg/m³]
 #: (a thousandth of atmospheric air's 1.2 kg/m³).
 MIN_CHARGE_DENSITY_KG_M3 = 1.2e-3
