@@ -4,7 +4,9 @@ Each sub-command lives in its own module under :mod:`balancecam.commands` and
 exposes ``register(subparsers)``; this module discovers them, so adding a
 command never touches this file. User errors (:class:`~balancecam.errors.UserError`,
 a bad option, an unreadable file, a full disk) print one line to stderr and
-exit with status 2, without a traceback.
+exit with status 2, without a traceback. Ctrl-C stops the run wherever it is
+(inside IPOPT too, see :mod:`balancecam.interrupt`), kills its worker
+processes, leaves ``--out`` as it was and exits with status 130.
 
 Every option declared ``type=float`` accepts finite numbers only (NaN and
 infinity are refused here, for every command); every command with ``--out``
@@ -18,9 +20,11 @@ import importlib
 import math
 import os
 import pkgutil
+import signal
 import sys
+import threading
 
-from . import __version__, commands, output
+from . import __version__, commands, interrupt, output
 from .errors import UserError
 
 
@@ -112,31 +116,75 @@ def _swapped(args) -> None:
                         f"(design.json inside).{order}")
 
 
+def _empty_out(args) -> None:
+    """``--out ''`` is a mistake, not a request for the default folder."""
+    out = getattr(args, "out", None)
+    if out is not None and not str(out).strip():
+        raise UserError("--out: empty path; name a folder (or leave --out out for the default)")
+
+
 def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("MPLBACKEND", "Agg")
+    interrupt.install()
+    try:
+        return _run(argv)
+    except KeyboardInterrupt:  # while the commands were imported or the arguments parsed
+        print("balancecam: interrupted", file=sys.stderr)
+        return 130
+    except Exception:
+        if interrupt.requested():  # a Ctrl-C a library's import turned into its own error (pybind11: ImportError)
+            print("balancecam: interrupted", file=sys.stderr)
+            return 130
+        raise
+    finally:
+        interrupt.uninstall()
+        if argv is None and threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)  # the program's end: a late Ctrl-C changes nothing
+
+
+def _interrupted(command: str) -> int:
+    print(f"balancecam {command}: interrupted", file=sys.stderr)
+    return 130
+
+
+def _run(argv) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     output.configure(command=args.command, force=getattr(args, "force", False), inputs=_inputs(parser, args),
                      argv=list(sys.argv[1:] if argv is None else argv))
     try:
+        _empty_out(args)
         _swapped(args)
         return int(args.func(args) or 0)
-    except UserError as exc:
-        print(f"balancecam {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except OSError as exc:  # an input that cannot be read (permissions, a folder given for a file, ...)
-        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
-        print(f"balancecam {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
-        return 2
-    except MemoryError:
-        print(f"balancecam {args.command}: error: out of memory; reduce the table size, nodes or resolution",
-              file=sys.stderr)
-        return 1
     except KeyboardInterrupt:
-        print(f"balancecam {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted(args.command)
+    except Exception as exc:
+        if interrupt.requested():  # a library turned the Ctrl-C into its own error (pybind11: ImportError)
+            return _interrupted(args.command)
+        rc = _error(args.command, exc)
+        if rc is None:
+            raise
+        return rc
     finally:
         output.configure()
+
+
+def _error(command: str, exc: Exception) -> int | None:
+    """Print the one line of an error a command raised and return its exit status (None: a programming error)."""
+    if isinstance(exc, UserError):
+        line, rc = str(exc), 2
+    elif isinstance(exc, OSError):  # an input that cannot be read (permissions, a folder given for a file, ...)
+        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+        line, rc = f"{where}{exc.strerror or exc}", 2
+    elif isinstance(exc, MemoryError):
+        line, rc = "out of memory; reduce the table size, nodes or resolution", 1
+    elif isinstance(exc, RecursionError):  # a reader's nesting limit (5000 nested arrays in a TOML or JSON file)
+        line, rc = ("an input is nested too deeply to be read (thousands of nested arrays or tables); "
+                    "check the files given"), 2
+    else:
+        return None
+    print(f"balancecam {command}: error: {line}", file=sys.stderr)
+    return rc
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -175,6 +175,11 @@ def run(args):
         v = getattr(args, name)
         if v is not None and not (math.isfinite(v) and v >= 0):
             raise UserError(f"--{name.replace('_', '-')}: must be >= 0, got {v:g}")
+    for name in ("roller_radius_mm", "base_circle_mm", "prime_circle_mm"):
+        v = getattr(args, name)
+        if v is not None and v < export.MIN_RADIUS_M * 1e3:
+            raise UserError(f"--{name.replace('_', '-')}: {v:g} mm is below {export.MIN_RADIUS_M * 1e3:g} mm, "
+                            f"smaller than any plate cam or roller; given in metres? (the option is in millimetres)")
     if not (math.isfinite(args.max_pressure_angle_deg) and 0 < args.max_pressure_angle_deg < 90):
         raise UserError(f"--max-pressure-angle-deg: must be between 0 and 90, got {args.max_pressure_angle_deg}")
     if not 0.1 <= args.gear_ratio <= 100:
@@ -201,8 +206,11 @@ def run(args):
         r0 = args.prime_circle_mm * 1e-3
     if not abs(e) < r0:
         raise UserError(f"--offset-mm: |{args.offset_mm}| must be below the prime circle {r0 * 1e3:g} mm")
-    export.check_cam_size(s, r0, rr, "LIFT.csv")
+    export.check_cam_size(s, r0, rr, "LIFT.csv", names=(size_flag, "--roller-radius-mm"))
     chk = cam.profile_check(lift, r0, rr, e, g)
+    through_centre = chk["min_pitch_radius_m"] <= rr
+    if through_centre:  # the roller reaches past the cam centre: no cam surface there, whatever the curvature
+        chk["undercut"] = True
     if chk["min_along_axis_m"] <= 0:
         raise UserError(f"lift table: lift {chk['lift_min_m'] * 1e3:.3f} mm takes the roller centre through the "
                         f"cam centre with prime circle {r0 * 1e3:g} mm")
@@ -235,7 +243,10 @@ def run(args):
                               f"{args.min_curvature_radius_mm:g} mm)"},
         "undercut": {"value": chk["min_undercut_margin"], "limit": 0.0, "kind": "min", "unit": "-",
                      "ok": not chk["undercut"],
-                     "text": f"undercut margin 1 − r κ_p = {chk['min_undercut_margin']:.3f} (limit > 0)"},
+                     "text": f"undercut margin 1 − r κ_p = {chk['min_undercut_margin']:.3f} (limit > 0)"
+                             + (f"; the roller ({rr * 1e3:g} mm) is larger than the smallest pitch radius "
+                                f"{chk['min_pitch_radius_m'] * 1e3:.3g} mm: the surface would pass through the "
+                                f"cam centre" if through_centre else "")},
         "hub": {"value": web, "limit": args.min_web_mm * 1e-3, "kind": "min", "unit": "m",
                 "ok": web >= args.min_web_mm * 1e-3,
                 "text": f"hub web {web * 1e3:.2f} mm = base circle {chk['base_circle_radius_m'] * 1e3:.2f} − "

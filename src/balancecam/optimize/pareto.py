@@ -45,6 +45,7 @@ import numpy as np
 from .. import flywheel as fw
 from ..errors import UserError
 from ..flywheel_study import flywheel_mass_factor
+from ..interrupt import worker_init
 from ..pipeline import solve_and_record
 from ..problem import problem_from_payload, problem_payload
 from .front import (FAMILY_OBJECTIVES, OBJECTIVES, Objective, dominated_mask, epsilon_levels, family_levels,
@@ -210,7 +211,8 @@ def _executor(workers: int, scheduler: str | None):
     k = workers or 2
     if k == 1:
         return None, 1, lambda: None
-    pool = cf.ProcessPoolExecutor(max_workers=k, mp_context=multiprocessing.get_context("spawn"))
+    pool = cf.ProcessPoolExecutor(max_workers=k, mp_context=multiprocessing.get_context("spawn"),
+                                  initializer=worker_init)  # SIGINT: the parent stops the workers
     return pool, k, lambda: pool.shutdown(wait=True, cancel_futures=True)
 
 
@@ -592,7 +594,8 @@ def family_sweep(problem, *, objective: str = "added_mass", points: int = 9, wor
             progress.update(finished=len(levs), failed=sum(not r["feasible"] for r in results[fam]))
     else:
         payload = problem_payload(problem)
-        with cf.ProcessPoolExecutor(max_workers=min(k, 2), mp_context=multiprocessing.get_context("spawn")) as pool:
+        with cf.ProcessPoolExecutor(max_workers=min(k, 2), mp_context=multiprocessing.get_context("spawn"),
+                                    initializer=worker_init) as pool:  # SIGINT: the parent stops them
             futures = {pool.submit(family_chain, payload, fam, obj.name, levs, anchor["init"], keep): fam
                        for fam, levs in tasks}
             progress.update(started=len(mech_levels) + len(levels))
