@@ -13,6 +13,7 @@ import subprocess
 import sys
 import threading
 import time
+import tracemalloc
 from pathlib import Path
 
 import numpy as np
@@ -275,13 +276,25 @@ def _measure(rec, out):
 
 # --- resources ----------------------------------------------------------------------------------------------------
 
-def test_large_lift_table_is_resampled_in_linear_memory():
-    n = 200_000
+def _peak_memory_of_table(n):
+    """Peak traced memory [B] of resampling an n-row lift table, and the law and info."""
     a = np.arange(n) * (360.0 / n)
     s = 3e-3 * (1 - np.cos(np.radians(a)))
-    t = time.perf_counter()
-    law, info = lift_from_table(a, s)
-    assert time.perf_counter() - t < 20
+    tracemalloc.start()
+    try:
+        law, info = lift_from_table(a, s)
+        return tracemalloc.get_traced_memory()[1], law, info
+    finally:
+        tracemalloc.stop()
+
+
+def test_large_lift_table_is_resampled_in_linear_memory():
+    # linear memory, measured as memory (a timed bound would test the machine): doubling the rows
+    # doubles the peak (2.0 linear, 4.0 for a dense n x n step); 3 lies between the two
+    n = 200_000
+    peak_half, _, _ = _peak_memory_of_table(n // 2)
+    peak, law, info = _peak_memory_of_table(n)
+    assert peak / peak_half < 3.0
     assert info["n_points"] == n and info["spline_knots"] == 1440
     phi = np.linspace(0, 2 * math.pi, 1001)
     np.testing.assert_allclose(law(phi)[0], 3e-3 * (1 - np.cos(phi)), rtol=0, atol=1e-9)
