@@ -129,12 +129,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return _run(argv)
     except KeyboardInterrupt:  # while the commands were imported or the arguments parsed
-        print("balancecam: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted()
     except Exception:
         if interrupt.requested():  # a Ctrl-C a library's import turned into its own error (pybind11: ImportError)
-            print("balancecam: interrupted", file=sys.stderr)
-            return 130
+            return _interrupted()
         raise
     finally:
         interrupt.uninstall()
@@ -142,8 +140,9 @@ def main(argv: list[str] | None = None) -> int:
             signal.signal(signal.SIGINT, signal.SIG_IGN)  # the program's end: a late Ctrl-C changes nothing
 
 
-def _interrupted(command: str) -> int:
-    print(f"balancecam {command}: interrupted", file=sys.stderr)
+def _interrupted(command: str | None = None) -> int:
+    """Say the run was interrupted (under ``command`` once it is known) and return exit status 130."""
+    print(f"balancecam{' ' + command if command else ''}: interrupted", file=sys.stderr)
     return 130
 
 
