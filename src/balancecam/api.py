@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from .output import result_dir, write_json
-from .pipeline import discrete_design, solve_and_record, write_discrete_csv
+from .pipeline import as_built_check, discrete_design, solve_and_record, write_discrete_csv
 from .problem import load_problem
 from .record import phase_record, velocity_table, write_design
 from .report import design_verdict, write_report
@@ -48,12 +48,15 @@ class Design:
         The ``design.json`` content (SI units, keys with unit suffixes).
     search : balancecam.optimize.discrete.DiscreteSearch or None
         The buyable-spring candidates (``None`` when not searched).
+    as_built_rows : list of dict or None
+        The as-built draws (``as_built.csv``); their summary is ``record["as_built"]``.
     """
 
     problem: object
     outcome: object
     record: dict
     search: object = None
+    as_built_rows: list | None = None
 
     @property
     def status(self) -> str:
@@ -118,7 +121,8 @@ class Design:
         out = Path(folder)
         with result_dir(out, force=force) as tmp:
             if self.status == "optimal":
-                write_design(tmp, self.problem, self.outcome.mechanism, self.outcome.evaluation, self.record)
+                write_design(tmp, self.problem, self.outcome.mechanism, self.outcome.evaluation, self.record,
+                             as_built_rows=self.as_built_rows)
             else:
                 write_json(tmp / "design.json", self.record)
             if self.search is not None:
@@ -127,7 +131,8 @@ class Design:
         return out
 
 
-def solve(problem, *, discrete: bool | None = None, progress: bool = False, workers: int = 1) -> Design:
+def solve(problem, *, discrete: bool | None = None, progress: bool = False, workers: int = 1,
+          as_built: int | None = None) -> Design:
     """Solve a problem exactly as ``balancecam solve`` does.
 
     Parameters
@@ -142,6 +147,9 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     workers : int
         Processes for the spring search (1: in this process, reusing the continuous solve's NLP; see
         :func:`balancecam.optimize.discrete.discrete_search`).
+    as_built : int, optional
+        As-built draws checked after the design (default: the problem's ``design.tolerances.draws``; 0 = none;
+        ``solve --as-built N``). They run on 2 processes (:func:`balancecam.pipeline.as_built_check`).
 
     Returns
     -------
@@ -157,7 +165,13 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     if outcome.status == "optimal":
         record["phase_sensitivity"] = phase_record(outcome.cycle, outcome.mechanism)
     solved = search.problem if search is not None and search.best is not None and search.problem else problem
-    return Design(solved, outcome, record, search)
+    draws = problem.design.tolerances.draws if as_built is None else int(as_built)
+    rows = None
+    if outcome.status == "optimal" and draws > 0:
+        ab = as_built_check(solved, outcome.mechanism, draws, progress=progress,
+                            flywheel_kg_m2=float(record["variables"]["flywheel_inertia_kg_m2"]))
+        record["as_built"], rows = ab.record, ab.rows
+    return Design(solved, outcome, record, search, rows)
 
 
 def buyable_spring(problem, design: Design, *, progress: bool = False, workers: int = 1) -> Design:

@@ -172,6 +172,7 @@ class DesignEvaluation:
     summary: list
     speeds_rpm: np.ndarray
     phase_errors_deg: np.ndarray
+    gear_ratio: float = 2.0
 
 
 def _step_deg(problem) -> float:
@@ -240,7 +241,7 @@ def evaluate_designs(problem, folders, *, speeds_rpm=None, labels=None) -> Desig
                                  "all_constraints_satisfied": not violated, "violated": violated})
         rows += mine
         summary.append(_summary(label, folder, record, mech, mine, speeds))
-    return DesignEvaluation(rows, summary, speeds, np.degrees(phases))
+    return DesignEvaluation(rows, summary, speeds, np.degrees(phases), g)
 
 
 def _summary(label, folder, record, mech, rows, speeds) -> dict:

@@ -11,11 +11,13 @@ from __future__ import annotations
 import csv
 import math
 
+from .asbuilt import as_built
 from .cam import equivalent_points
+from .flywheel import with_added_inertia
 from .flywheel_study import flywheel_record
 from .optimize.discrete import discrete_search
 from .optimize.lift import ConstructionLift
-from .optimize.solve import solve_problem
+from .optimize.solve import operating_points, solve_problem
 from .record import design_record
 
 
@@ -141,3 +143,32 @@ def write_discrete_csv(path, rows):
         for r in rows:
             w.writerow([" ".join(r[c]) if c == "violated" else ("" if r[c] is None else
                         (f"{r[c]:.10g}" if isinstance(r[c], float) else r[c])) for c in DISCRETE_COLUMNS])
+
+
+def as_built_check(problem, mech, draws: int, *, flywheel_kg_m2: float = 0.0, seed=None, workers: int = 2,
+                   progress: bool = True):
+    """The as-built Monte Carlo of a design on its problem (:func:`balancecam.asbuilt.as_built`).
+
+    Parameters
+    ----------
+    problem : balancecam.problem.Problem
+        Its ``[design.tolerances]``, ``[design.constraints]`` and operating points.
+    mech : balancecam.design.Mechanism
+        The nominal design.
+    draws : int
+    flywheel_kg_m2 : float
+        The design's flywheel change at the crank [kg m²] (checked with it, as the nominal check is).
+    seed : int, optional
+        Default ``design.tolerances.seed``.
+    workers : int
+    progress : bool
+
+    Returns
+    -------
+    balancecam.asbuilt.AsBuiltResult
+    """
+    points = [with_added_inertia(cyc, flywheel_kg_m2)
+              for _, _, cyc in operating_points(problem, problem.design.solver.verify_step_deg)]
+    return as_built(mech, points, problem.design.constraints, problem.design.tolerances,
+                    cam_teeth=problem.mechanism.gears.cam_teeth, draws=int(draws), seed=seed, workers=workers,
+                    progress=progress, label=problem.name)

@@ -6,6 +6,7 @@ point, and read back by ``export`` and ``evaluate``.
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 from pathlib import Path
@@ -15,6 +16,7 @@ import numpy as np
 from . import __version__
 from . import spring as sp
 from ._plotting import pyplot
+from .asbuilt import CSV_COLUMNS
 from .bench import phase_sensitivity
 from .errors import UserError
 from .export import export_cam, write_cam_png
@@ -105,8 +107,12 @@ def velocity_table(ev) -> dict:
             "omega_balanced_rad_s": ev.omega_balanced_rad_s}
 
 
-def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = True, cut_files: bool = True) -> list[str]:
+def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = True, cut_files: bool = True,
+                 as_built_rows=None) -> list[str]:
     """Write one design folder's files into ``out`` (an existing folder).
+
+    ``as_built_rows`` (the draws of :func:`balancecam.asbuilt.as_built`) adds ``as_built.csv`` and, with
+    ``plots``, ``as_built.png``.
 
     Cut files (DXF, SVG) need a cam without undercut; when the geometry cannot
     be cut, they are skipped and ``record["export"]`` says why.
@@ -135,9 +141,69 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
     if plots:
         files += plot_design(out, problem, mech, ev, drawing=res.get("cam_drawing"))
         files += plot_transients(out, record)
+    if as_built_rows:
+        files += write_as_built(out, record["as_built"], as_built_rows, plots=plots)
     record["files"] = sorted(set(files + ["design.json"]))
     write_json(out / "design.json", record)
     return record["files"]
+
+
+def write_as_built(out: Path, summary: dict, rows: list, *, plots: bool = True) -> list[str]:
+    """``as_built.csv`` (one row per draw: its deviations, residual and failed checks) and ``as_built.png``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+    summary : dict
+        ``design.json["as_built"]`` (:func:`balancecam.asbuilt.as_built`).
+    rows : list of dict
+        The draws (:data:`balancecam.asbuilt.CSV_COLUMNS`).
+    plots : bool
+    """
+    out = Path(out)
+    with open(out / "as_built.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(CSV_COLUMNS)
+        for r in rows:
+            w.writerow([" ".join(r[c]) if isinstance(r[c], list) else (f"{r[c]:.10g}" if isinstance(r[c], float)
+                                                                         else r[c]) for c in CSV_COLUMNS])
+    files = ["as_built.csv"]
+    if plots:
+        files.append(plot_as_built(out / "as_built.png", summary, rows))
+    return files
+
+
+def plot_as_built(path: Path, summary: dict, rows: list) -> str:
+    """Histogram of the draws' residual speed std, and each check's pass probability with its 95 % interval."""
+    plt = pyplot()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.8), gridspec_kw={"width_ratios": [1, 1.3]})
+    res = np.array([r["residual_velocity_std_rad_s"] for r in rows])
+    ok = np.array([r["all_checks_pass"] for r in rows], bool)
+    bins = np.linspace(res.min(), res.max(), 31) if res.max() > res.min() else 10
+    a1.hist([res[ok], res[~ok]], bins=bins, stacked=True, color=["tab:green", "tab:red"],
+            label=[f"pass every check ({ok.sum()})", f"fail one or more ({(~ok).sum()})"])
+    a1.axvline(summary["nominal_residual_velocity_std_rad_s"], color="k", ls="--", label="as drawn")
+    a1.set_xlabel("residual crank-speed std [rad/s]")
+    a1.set_ylabel("draws")
+    a1.set_title(f"{summary['draws']} as-built draws, {summary['process']} cam")
+    a1.legend(fontsize=8)
+    checks = sorted(summary["checks"].items(), key=lambda kv: kv[1]["pass_probability"])[:14]
+    names = [n for n, _ in checks][::-1]
+    p = np.array([c["pass_probability"] for _, c in checks][::-1])
+    lo = np.array([c["ci95"][0] for _, c in checks][::-1])
+    hi = np.array([c["ci95"][1] for _, c in checks][::-1])
+    y = np.arange(len(names))
+    a2.barh(y, 100 * p, color=["tab:green" if v >= 0.99 else "tab:orange" if v >= 0.9 else "tab:red" for v in p])
+    a2.errorbar(100 * p, y, xerr=[100 * (p - lo), 100 * (hi - p)], fmt="none", ecolor="k", capsize=2, lw=0.8)
+    a2.axvline(99.0, color="k", ls=":", lw=0.8)
+    a2.set_yticks(y, names, fontsize=8)
+    a2.set_xlim(0, 100)
+    a2.set_xlabel("draws that pass [%] (95 % interval)")
+    a2.set_title(f"every check: {100 * summary['all_checks_pass_probability']:.1f} % pass")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path).name
 
 
 def plot_design(out: Path, problem, mech, ev, drawing=None) -> list[str]:

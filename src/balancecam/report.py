@@ -231,6 +231,44 @@ def _si(name, v):
     return _fmt(v)
 
 
+#: Share of the as-built draws that must pass every check, or the verdict warns.
+AS_BUILT_TARGET = 0.99
+
+
+def as_built_line(ab: dict) -> str:
+    """One line of ``design.json["as_built"]``: pass rate with its interval, the least-passed checks, quantiles."""
+    lo, hi = ab["all_checks_ci95"]
+    q = ab["residual_velocity_std_quantiles_rad_s"]
+    least = ", ".join(f"{n} {100 * ab['checks'][n]['pass_probability']:.1f} %" for n in ab["least_passed"][:3])
+    return (f"as built ({ab['draws']} draws, {ab['process']} cam): {100 * ab['all_checks_pass_probability']:.1f} % "
+            f"pass every check (95 % interval {100 * lo:.1f}-{100 * hi:.1f} %)" + (f"; least: {least}" if least else "")
+            + f"; residual std 5/50/95 % {q['5']:.3f}/{q['50']:.3f}/{q['95']:.3f} rad/s; {ab['seconds']:.0f} s")
+
+
+def as_built_blocks(blocks: list, ab: dict | None, folder: Path) -> None:
+    """The as-built section of a report (``design.json["as_built"]``, :mod:`balancecam.asbuilt`)."""
+    if not ab:
+        return
+    blocks.append(("h2", "As built: seeded mechanisms off their drawing"))
+    blocks.append(("p", f"{ab['draws']} mechanisms drawn within the tolerances below (seed {ab['seed']}), each through "
+                        f"the full checking simulation and every constraint at every operating point and speed of "
+                        f"the range, judged against {ab['judged_against']}. **{as_built_line(ab)}.**"))
+    rows = []
+    for name, c in sorted(ab["checks"].items(), key=lambda kv: kv[1]["pass_probability"]):
+        rows.append((name, f"{100 * c['pass_probability']:.1f}", f"{100 * c['ci95'][0]:.1f}-{100 * c['ci95'][1]:.1f}",
+                     _percent(c["nominal_relative_margin"]), _percent(c["worst_relative_margin"]),
+                     str(c["worst_draw"])))
+    blocks.append(_table(("check", "pass [%]", "95 % interval [%]", "margin as drawn", "worst draw's margin",
+                          "worst draw"), rows))
+    if (folder / "as_built.png").is_file():
+        blocks.append(("img", "as_built.png", "residual speed std of the draws (passing and failing), and each "
+                                              "check's pass rate with its 95 % interval"))
+    blocks.append(_table(("tolerance", "±", "unit", "distribution", "source"),
+                         [(t["name"], _fmt(t["band"]), t["unit"], t["distribution"], t["source"])
+                          for t in ab["tolerances"]]))
+    blocks.append(("p", "Each draw's deviations, residual and failed checks: `as_built.csv`."))
+
+
 def design_verdict(record: dict) -> tuple[str, str, str]:
     """The worst verdict of every check and warning of a design record.
 
@@ -250,6 +288,11 @@ def design_verdict(record: dict) -> tuple[str, str, str]:
                  for k, c in cons.items() if c.get("unchecked")]
     if record.get("export", {}).get("skipped"):
         warnings.append(f"cut files not written: {record['export'].get('reason')}")
+    ab = record.get("as_built")
+    if ab and ab["all_checks_pass_probability"] < AS_BUILT_TARGET:
+        warnings.append(f"as built, {100 * ab['all_checks_pass_probability']:.1f} % of {ab['draws']} seeded mechanisms "
+                        f"pass every check (least: {', '.join(ab['least_passed'][:3])}), under "
+                        f"{100 * AS_BUILT_TARGET:g} %")
     if failed:
         return "fail", f"FAIL: {len(failed)} constraint(s) violated", ", ".join(failed) + (
             "; warnings: " + "; ".join(warnings) if warnings else "")
@@ -353,6 +396,7 @@ def report_blocks(record: dict, folder: Path) -> list:
                             f"the residual speed std is {_fmt(lo)} / {_fmt(nom)} / {_fmt(hi)} rad/s "
                             f"(−, nominal, +), {_fmt(ps['ratio_worst_to_nominal'], digits=3)} × nominal at worst. "
                             f"{ps['alignment']}"))
+    as_built_blocks(blocks, r.get("as_built"), folder)
     el = r.get("elements") or {}
     if el.get("speeds"):
         blocks.append(("h2", "Machine elements across the speed range"))

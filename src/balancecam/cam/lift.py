@@ -268,3 +268,86 @@ class PeriodicLift:
         if basis is None:
             basis = PeriodicSpline(tuple(phi))
         return cls(basis, basis.fit(phi, s))
+
+
+@dataclasses.dataclass(frozen=True)
+class PerturbedLift:
+    """A lift law plus a trigonometric error: a cut profile off its drawing.
+
+    Calling it returns ``(s + e, s' + e', s'' + e'', s''' + e''')`` at cam angles
+    ``phi`` [rad], with ``e = Σ a_n cos nφ + b_n sin nφ`` (:class:`FourierSeries`
+    with coefficients ``[0, a_1..a_N, b_1..b_N]``).
+
+    Attributes
+    ----------
+    base : callable
+        The drawn lift law, ``base(phi) -> (s, s', s'', s''')``.
+    error_coefficients : ndarray, shape (2N + 1,)
+        The error's coefficients [m] (the first, the mean, is 0: a uniform offset
+        of the track is taken up by the preload adjuster).
+
+    Notes
+    -----
+    The error is applied to the lift, i.e. along the follower. A profile error
+    normal to the cam surface moves the roller by e / cos ψ along it; at the
+    design's pressure angles (|ψ| ≤ 30°) the difference is at most 15 % of an
+    error that is itself a tolerance band.
+    """
+
+    base: object
+    error_coefficients: np.ndarray
+    _cache: dict = dataclasses.field(default_factory=dict, compare=False, repr=False)
+
+    def __call__(self, phi):
+        key = np.ascontiguousarray(phi, dtype=float).tobytes() + bytes(str(np.shape(phi)), "ascii")
+        if key not in self._cache:
+            if len(self._cache) >= 8:
+                self._cache.pop(next(iter(self._cache)))
+            self._cache[key] = self._evaluate(phi)
+        return self._cache[key]
+
+    def _evaluate(self, phi):
+        c = np.asarray(self.error_coefficients, dtype=float)
+        n = (c.size - 1) // 2
+        a = np.concatenate([[0.0], c[1:n + 1]])
+        b = np.concatenate([[0.0], c[n + 1:]])
+        if hasattr(self.base, "coefficients"):  # a trigonometric base: one series of both
+            a0, b0 = self.base.coefficients()
+            size = max(a.size, a0.size)
+            a = np.pad(a, (0, size - a.size)) + np.pad(a0, (0, size - a0.size))
+            b = np.pad(b, (0, size - b.size)) + np.pad(b0, (0, size - b0.size))
+            return trigonometric_series(a, b, phi)
+        err = trigonometric_series(a, b, phi)
+        return tuple(np.asarray(v, dtype=float) + e for v, e in zip(self.base(phi)[:4], err))
+
+
+def trigonometric_series(a, b, phi, derivatives: int = 3):
+    """``s = Σ_{n=0}^{K} a_n cos nφ + b_n sin nφ`` and its first ``derivatives`` φ-derivatives at ``phi``.
+
+    Parameters
+    ----------
+    a, b : array_like, shape (K + 1,)
+        Cosine and sine coefficients, n = 0..K (b_0 is ignored) [m].
+    phi : array_like
+        Cam angles [rad].
+    derivatives : int
+        Number of derivatives (3 gives s and its first three derivatives).
+
+    Returns
+    -------
+    tuple of ndarray, the shape of ``phi``
+
+    Notes
+    -----
+    One cos/sin table serves every derivative: d/dφ [a cos nφ + b sin nφ] = n [b cos nφ − a sin nφ].
+    """
+    phi = np.asarray(phi, dtype=float)
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    n = np.arange(a.size)
+    arg = np.multiply.outer(phi.ravel(), n)
+    c, s = np.cos(arg), np.sin(arg)
+    out = []
+    for _ in range(derivatives + 1):
+        out.append((c @ a + s @ b).reshape(phi.shape))
+        a, b = n * b, -n * a
+    return tuple(out)

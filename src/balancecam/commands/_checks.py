@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 from ..errors import UserError
 
 MAX_LIFT_HARMONICS = 64
@@ -45,3 +47,14 @@ def check_lift_band(problem) -> int:
         raise UserError(f"{key}: the lift would carry {h} harmonics (max_harmonic {lift.max_harmonic}, nodes "
                         f"{lift.nodes}); {why}: set max_harmonic to at most {limit} (the shipped problems use 4 to 6)")
     return h
+
+
+def draws_arg(text: str) -> int:
+    """``--as-built N``: a whole number of draws ≥ 0 (argparse type)."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = -1
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number of draws >= 0")
+    return n

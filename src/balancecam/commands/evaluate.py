@@ -8,9 +8,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..evaluate_designs import COLUMNS, evaluate_designs, parse_speeds, plot_residual_vs_speed
+from ..evaluate_designs import COLUMNS, evaluate_designs, mechanism_from_design, parse_speeds, plot_residual_vs_speed
+from ..errors import UserError
 from ..output import check_out, result_dir, write_json
+from ..pipeline import as_built_check
 from ..problem import load_problem
+from ..record import write_as_built
+from ..report import as_built_line
+from ._checks import draws_arg
 
 
 def register(subparsers):
@@ -28,6 +33,9 @@ def register(subparsers):
                         "speeds range in 100 rpm steps")
     p.add_argument("--compare", nargs="+", default=[], metavar="DESIGN_DIR", help="further design folders")
     p.add_argument("--out", help="output folder (default results/<problem name>_evaluate/)")
+    p.add_argument("--as-built", type=draws_arg, default=0, metavar="N",
+                   help="also check N seeded as-built mechanisms of the first design (the problem's "
+                        "[design.tolerances]): evaluate.json['as_built'], as_built.csv, as_built.png")
     p.set_defaults(func=run)
 
 
@@ -58,12 +66,22 @@ def run(args) -> int:
     print(f"evaluate {problem.name}: {len(folders)} design(s) x ({len(problem.design.scenarios) if problem.design else 1} "
           f"scenario(s) + {len(speeds)} speeds) ...", file=sys.stderr)
     result = evaluate_designs(problem, folders, speeds_rpm=speeds)
+    ab = None
+    if args.as_built:
+        if problem.design is None:
+            raise UserError(f"--as-built: {problem.name} has no [design] section, so no [design.tolerances] or limits")
+        mech, record = mechanism_from_design(args.design, problem, result.gear_ratio)
+        fly = float((record.get("variables") or {}).get("flywheel_inertia_kg_m2") or 0.0)
+        ab = as_built_check(problem, mech, args.as_built, flywheel_kg_m2=fly)
     with result_dir(out) as tmp:
         write_rows_csv(tmp / "evaluate.csv", result.rows, COLUMNS)
         write_json(tmp / "evaluate.json", {"problem": problem.name, "problem_file": str(problem.path),
                                            "speeds_rpm": result.speeds_rpm, "phase_errors_deg": result.phase_errors_deg,
-                                           "designs": result.summary, "rows": result.rows})
+                                           "designs": result.summary, "rows": result.rows,
+                                           **({"as_built": ab.record} if ab else {})})
         plot_residual_vs_speed(tmp / "residual_vs_speed.png", result)
+        if ab:
+            write_as_built(tmp, ab.record, ab.rows)
     for s in result.summary:
         sc, sw = s.get("scenario", {}), s.get("sweep", {})
         line = (f"{s['design']}: scenarios worst {sc['worst_residual_velocity_std_rad_s']:.3f} rad/s "
@@ -75,5 +93,7 @@ def run(args) -> int:
                      f"{s['min_contact_force_at_top_speed_N']:.1f} N")
         bad = sorted(set(sc.get("violated", [])) | set(sw.get("violated", [])))
         print(line + (f"; violates {', '.join(bad)}" if bad else "; all constraints met"))
+    if ab:
+        print(f"{result.summary[0]['design']}: " + as_built_line(ab.record))
     print(f"wrote {out}/")
     return 0

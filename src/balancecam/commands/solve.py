@@ -8,8 +8,8 @@ from pathlib import Path
 from ..api import solve
 from ..output import check_out
 from ..problem import load_problem
-from ..report import conflict_rows
-from ._checks import check_lift_band
+from ..report import as_built_line, conflict_rows
+from ._checks import check_lift_band, draws_arg
 
 
 def register(subparsers):
@@ -25,6 +25,9 @@ def register(subparsers):
     p.add_argument("--quiet", action="store_true", help="no solver progress")
     p.add_argument("--continuous", action="store_true",
                    help="export the continuous optimum (no search for a buyable wire size and coil count)")
+    p.add_argument("--as-built", type=draws_arg, default=None, metavar="N",
+                   help="seeded as-built mechanisms checked after the design (default: the problem's "
+                        "design.tolerances.draws; 0 = none): design.json['as_built'], as_built.csv, as_built.png")
     p.set_defaults(func=run)
 
 
@@ -33,7 +36,8 @@ def run(args) -> int:
     check_lift_band(problem)
     out = Path(args.out) if args.out else Path("results") / problem.name
     check_out(out)  # refused before the solve, not after it
-    design = solve(problem, discrete=False if args.continuous else None, progress=not args.quiet)
+    design = solve(problem, discrete=False if args.continuous else None, progress=not args.quiet,
+                   as_built=args.as_built)
     outcome, record, search = design.outcome, design.record, design.search
     if not args.quiet:
         print(f"[{problem.name}] writing {out}/: cut files, workshop drawing, plots, report ...", file=sys.stderr,
@@ -69,5 +73,7 @@ def run(args) -> int:
     bad = [k for k, c in record["constraints"].items() if not c["satisfied"]]
     if bad:
         print(f"  constraints violated at the verification step: {', '.join(bad)}")
+    if record.get("as_built"):
+        print("  " + as_built_line(record["as_built"]))
     print(f"wrote {out}/")
     return 0

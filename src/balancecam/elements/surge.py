@@ -184,7 +184,7 @@ def dynamic_coil_force(lift_harmonics_m, cam_frequency_Hz, rate_N_per_m, preload
     k = rate_N_per_m
 
     # static part: P + k s(phi)
-    lift = np.real(np.exp(1j * np.outer(phi, n)) @ c)            # (samples,)
+    lift = np.real(c[0] + _harmonic_table(phi, c.size - 1) @ c[1:])   # (samples,)
     static = preload_N + k * lift
 
     def force_at(xs):
@@ -193,7 +193,7 @@ def dynamic_coil_force(lift_harmonics_m, cam_frequency_Hz, rate_N_per_m, preload
         if c.size > 1:
             amp = coil_force_amplitude(c[None, 1:], n[None, 1:] * cam_frequency_Hz, k, surge_frequency_Hz,
                                        xs[:, None], damping_ratio)          # (positions, H)
-            out = out + np.real(amp @ np.exp(1j * np.outer(n[1:], phi)))  # (H, samples)
+            out = out + np.real(amp @ _harmonic_table(phi, c.size - 1).T)  # (H, samples)
         return out
 
     force = force_at(x)
@@ -259,7 +259,25 @@ def driven_end_excess(lift_harmonics_m, cam_frequency_Hz, rate_N_per_m, surge_fr
     z = np.pi * f / surge_frequency_Hz
     end = coil_force_amplitude(c, f, rate_N_per_m, surge_frequency_Hz, 0.0, damping_ratio)
     delta = end - rate_N_per_m * c * (1.0 - z * z / 3.0)
-    return np.real(np.exp(1j * np.multiply.outer(phi, n)) @ delta)
+    return np.real(_harmonic_table(phi.ravel(), c.size) @ delta).reshape(phi.shape)
+
+
+_TABLES: dict = {}
+
+
+def _harmonic_table(phi, n_max: int):
+    """e^{inφ} for n = 1..n_max at the angles ``phi``, shape (len(phi), n_max); the last few are kept.
+
+    Every speed of a check evaluates the coil on the same angles, so the table is built once per grid.
+    """
+    phi = np.ascontiguousarray(phi, dtype=float)
+    key = (int(n_max), phi.tobytes())
+    table = _TABLES.get(key)
+    if table is None:
+        if len(_TABLES) >= 8:
+            _TABLES.pop(next(iter(_TABLES)))
+        table = _TABLES[key] = np.exp(1j * np.multiply.outer(phi, np.arange(1, int(n_max) + 1)))
+    return table
 
 
 def first_harmonic_near_surge(cam_frequency_Hz, surge_frequency_Hz, harmonics):

@@ -210,6 +210,30 @@ class TargetsConfig:
                                "max_speed_fluctuation or speed_fluctuation_class")
 
 
+#: Cam-cutting processes of ``design.tolerances.process`` (balancecam.elements.tolerances.PROCESSES).
+PROCESS_KEYS = ("laser", "wire-edm", "milled", "ground")
+
+
+@dataclasses.dataclass(frozen=True)
+class TolerancesConfig:
+    """How the built mechanism differs from its drawing: the as-built Monte Carlo (balancecam.asbuilt)."""
+    draws: int = param(0, unit="-", ge=0, le=100000, doc="Seeded as-built mechanisms that solve checks after the design (each through the full checking simulation and registry); 0 = no as-built check. balancecam solve/evaluate --as-built N overrides it")
+    seed: int = param(2028, unit="-", ge=0, doc="Seed of the draws (the same seed gives the same mechanisms)")
+    dimension_distribution: str = param("normal", choices=("normal", "uniform"), doc="Distribution of the banded dimensions (spring, profile band): 'normal' = σ = band/3, truncated at the band (parts outside it are rejected at inspection); 'uniform' over the band")
+    process: str = param("laser", choices=PROCESS_KEYS, doc="How the cam track is cut: its profile band, finish and error spectrum (balancecam.elements.tolerances.PROCESSES: ISO 9013 laser, wire EDM, milled, ground)")
+    profile_band_m: float = param(0.0, unit="m", ge=0, doc="Profile tolerance ± of the track (0 = the process's); the error is spread over the cam harmonics by the process's spectrum and goes through the coil's wave equation at every speed")
+    spring_grade: int = param(2, unit="-", ge=1, le=3, doc="EN 15800 quality grade of the spring (1 fine, 2 the makers' standard, 3 coarse): the mean coil diameter's tolerance")
+    wire_diameter_tolerance_m: float = param(0.05e-3, unit="m", ge=0, doc="Wire diameter ± (assumed 0.05 mm for 7.5-10 mm oil-hardened wire; check the wire standard's tolerance class, EN 10270-2 / EN 10218-2)")
+    active_coils_tolerance: float = param(0.1, unit="-", ge=0, doc="Active coils ± (assumed: the end coils' position after coiling and grinding)")
+    shear_modulus_tolerance_fraction: float = param(0.02, unit="-", ge=0, lt=0.5, doc="Shear modulus ± fraction (assumed; EN 13906-1 gives G as a nominal value)")
+    free_length_tolerance_fraction: float = param(0.01, unit="-", ge=0, lt=0.5, doc="Free length ± fraction (assumed, the order of EN 15800 grade 2's A_L0; the preload adjuster takes it up, the coil gaps do not)")
+    preload_tolerance_fraction: float = param(0.03, unit="-", ge=0, lt=0.5, doc="Preload ± fraction as set at assembly (assumed: an adjuster set against a force gauge)")
+    phase_tolerance_deg: float = param(0.5, unit="deg", ge=0, le=30, doc="Cam phase ± [cam deg], uniform: the alignment procedure's residual (timing marks and a keyway cut to the profile); phase = 'half_tooth' uses ± half a cam-gear tooth instead")
+    phase: str = param("given", choices=("given", "half_tooth"), doc="'given' = uniform over ± phase_tolerance_deg; 'half_tooth' = uniform over ± 180°/cam_teeth (meshing to the nearest tooth without marks)")
+    friction_tolerance_fraction: float = param(0.25, unit="-", ge=0, lt=1, doc="Guide friction coefficients ± fraction, uniform (assumed: the tables give ranges, not values)")
+    follower_mass_tolerance_fraction: float = param(0.05, unit="-", ge=0, lt=0.5, doc="Follower mass ± fraction, uniform (assumed: an estimate before the parts are weighed)")
+
+
 @dataclasses.dataclass(frozen=True)
 class DesignConfig:
     lift: LiftConfig = section(LiftConfig, doc="Cam lift parametrisation.")
@@ -220,3 +244,4 @@ class DesignConfig:
     scenarios: list[ScenarioConfig] = param((), doc="Operating points (none = the engine section's single point)")
     discrete: DiscreteConfig = section(DiscreteConfig, doc="Discrete, buyable springs (wire sizes and coil steps).")
     targets: TargetsConfig = section(TargetsConfig, doc="The objective (speed, added mass, added inertia, friction power) and the speed targets it is held to.")
+    tolerances: TolerancesConfig = section(TolerancesConfig, doc="Manufacturing tolerances and the as-built Monte Carlo: how far the built parts are off their drawing, and how many seeded mechanisms to check.")

@@ -29,6 +29,7 @@ import numpy as np
 
 from .._backend import is_symbolic
 from ..cam import PeriodicLift, PeriodicSpline, smoothing_factor
+from ..cam.lift import trigonometric_series
 
 
 @dataclasses.dataclass(frozen=True)
@@ -139,22 +140,16 @@ class NodeLift:
     node_values: np.ndarray
     window_cam_rad: float = 0.0
 
-    def __call__(self, phi):
-        phi = np.asarray(phi, dtype=float)
+    def coefficients(self):
+        """The lift's cosine and sine coefficients a_n, b_n, n = 0..M/2, smoothed by the window [m]."""
         M = len(self.node_values)
         K = M // 2
         basis = LiftBasis(M, np.zeros(1))
         hc = basis.kernel(self.window_cam_rad) * (basis.analysis @ np.asarray(self.node_values, dtype=float))
-        # the series and its derivatives from one cos/sin table: d/dφ [a cos nφ + b sin nφ] = n [b cos nφ − a sin nφ]
-        a, b = hc[:K + 1], np.concatenate([[0.0], hc[K + 1:], [0.0]])
-        n = np.arange(K + 1)
-        arg = np.multiply.outer(phi.ravel(), n)
-        c, s = np.cos(arg), np.sin(arg)
-        out = []
-        for k in range(4):
-            out.append((c @ a + s @ b).reshape(phi.shape))
-            a, b = n * b, -n * a
-        return tuple(out)
+        return hc[:K + 1], np.concatenate([[0.0], hc[K + 1:], [0.0]])
+
+    def __call__(self, phi):
+        return trigonometric_series(*self.coefficients(), phi)
 
 
 @dataclasses.dataclass(frozen=True)
