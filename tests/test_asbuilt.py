@@ -194,3 +194,17 @@ def test_verdict_warns_when_too_few_built_mechanisms_pass():
     level, verdict, detail = design_verdict(rec)
     assert (level, verdict) == ("warn", "PASS WITH 1 WARNING(S)")
     assert "42.0 % of 100 seeded mechanisms pass every check" in detail and "max_contact_stress_Pa" in detail
+
+
+def test_reference_lends_stock_figures_and_changes_nothing_else(shipped):
+    # evaluate(reference=nominal) on the same mechanism must give the same evaluation: stock and bare copied,
+    # residual and every constraint recomputed (and so identical)
+    problem, points, mech = shipped
+    lim = problem.design.constraints
+    full = evaluate(points[0], mech, lim)
+    lent = evaluate(points[0], mech, lim, reference=full)
+    assert lent.metrics.keys() == full.metrics.keys()
+    for k, v in full.metrics.items():
+        if isinstance(v, float):
+            assert lent.metrics[k] == pytest.approx(v, rel=1e-12, abs=1e-15), k
+    assert {k: c["value"] for k, c in lent.constraints.items()} == {k: c["value"] for k, c in full.constraints.items()}

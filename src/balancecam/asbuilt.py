@@ -164,8 +164,11 @@ def _nominal_margin(name: str, rec: dict) -> float:
     return cons_._relative_margin(c, rec["value"], rec["nominal_limit"])
 
 
-def check_one(points, mech: Mechanism, limits) -> dict:
+def check_one(points, mech: Mechanism, limits, references=None) -> dict:
     """One mechanism through the checking simulation at every operating point.
+
+    ``references`` (one nominal :class:`~balancecam.design.Evaluation` per point) lends its stock and bare
+    figures (:func:`balancecam.design.evaluate`'s ``reference``); without it they are simulated.
 
     Returns
     -------
@@ -175,15 +178,18 @@ def check_one(points, mech: Mechanism, limits) -> dict:
         points, + = inside) and ``values`` (check → the value at that point).
     """
     margins, values, residual = {}, {}, None
-    for cycle in points:
-        ev = evaluate(cycle, mech, limits)
+    evaluations = []
+    for k, cycle in enumerate(points):
+        ev = evaluate(cycle, mech, limits, reference=None if references is None else references[k])
+        evaluations.append(ev)
         if residual is None:
             residual = float(ev.metrics["residual_velocity_std_rad_s"])
         for name, rec in ev.constraints.items():
             m = _nominal_margin(name, rec)
             if name not in margins or m < margins[name]:
                 margins[name], values[name] = m, rec["value"]
-    return {"residual_velocity_std_rad_s": residual, "margins": margins, "values": values}
+    return {"residual_velocity_std_rad_s": residual, "margins": margins, "values": values,
+            "evaluations": evaluations}
 
 
 # the worker's copy of the nominal mechanism, its engine cycles and limits (set before the pool forks)
@@ -199,8 +205,12 @@ def _worker_start():
 
 def _check_chunk(indices):
     job = _JOB
-    return [(i, check_one(job["points"], built_mechanism(job["mech"], job["dev"], i), job["limits"]))
-            for i in indices]
+    out = []
+    for i in indices:
+        r = check_one(job["points"], built_mechanism(job["mech"], job["dev"], i), job["limits"], job["references"])
+        del r["evaluations"]
+        out.append((i, r))
+    return out
 
 
 @dataclasses.dataclass
@@ -254,7 +264,7 @@ def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int
         f"the full check on {workers} worker(s) ...")
     chunks = [list(range(a, min(a + CHUNK, draws))) for a in range(0, draws, CHUNK)]
     results = {}
-    _JOB.update(points=points, mech=mech, dev=dev, limits=limits)
+    _JOB.update(points=points, mech=mech, dev=dev, limits=limits, references=nominal.pop("evaluations"))
     try:
         if workers > 1 and len(chunks) > 1:
             ctx = multiprocessing.get_context("fork")

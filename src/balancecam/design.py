@@ -297,7 +297,7 @@ def _rattle_values(q, theta, omega, hw, crank_inertia_kg_m2, cam_inertia_kg_m2, 
     return q
 
 
-def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True) -> Evaluation:
+def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True, reference: Evaluation | None = None) -> Evaluation:
     """Simulate engine + mechanism in periodic steady state and check every constraint.
 
     Parameters
@@ -310,6 +310,11 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True) -> Evalua
         Constraint limits, the speed range and the manufacturing margin.
     friction : bool
         Guide friction on (Eq. 112–115) or off (the frictionless check).
+    reference : Evaluation, optional
+        An evaluation of a mechanism of the same inertia on the same engine cycle whose bare and stock
+        figures (the engine without the cam's action) are taken as they are, not simulated again: the
+        as-built draws of one design (:mod:`balancecam.asbuilt`), whose plate inertia differs by its
+        profile error alone. The balanced speed and every constraint are always computed.
 
     Returns
     -------
@@ -339,8 +344,9 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True) -> Evalua
     plate = plate_of(mech)
     I_mech = cycle.inertia_kg_m2 + crank_added_inertia(mech, plate)
     wbar = cycle.omega_nominal_rad_s
-    bare = periodic_speed(th, lambda t, w: cycle.torque(w), cycle.inertia_kg_m2, wbar)
-    stock = periodic_speed(th, lambda t, w: cycle.torque(w), I_mech, wbar)
+    if reference is None:
+        bare = periodic_speed(th, lambda t, w: cycle.torque(w), cycle.inertia_kg_m2, wbar)
+        stock = periodic_speed(th, lambda t, w: cycle.torque(w), I_mech, wbar)
     bal = periodic_speed(th, lambda t, w: cycle.torque(w) - mech.torque(t, w, friction), I_mech, wbar)
     omega = bal.omega_rad_s if not bal.stalled else np.full(th.size, wbar)
     Te = cycle.torque(omega)
@@ -350,14 +356,24 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True) -> Evalua
     friction_loss = float(h * np.sum(np.where(f["axial_N"] > 0, Tm - conservative, 0.0)))
 
     metrics = {}
-    for key, sol in (("bare", bare), ("stock", stock), ("residual", bal)):
+    solutions = (("residual", bal),) if reference is not None else (("bare", bare), ("stock", stock), ("residual", bal))
+    for key, sol in solutions:
         sm = speed_metrics(sol.omega_rad_s)
         metrics[f"{key}_velocity_std_rad_s"] = sm["omega_std_rad_s"]
         metrics[f"{key}_velocity_amplitude_rad_s"] = sm["omega_amplitude_rad_s"]
         metrics[f"{key}_speed_fluctuation_coefficient"] = sm["speed_fluctuation_coefficient"]
-    stock_t = torque_metrics(cycle.torque(stock.omega_rad_s))
+    if reference is None:
+        omega_stock = stock.omega_rad_s
+        stock_t = torque_metrics(cycle.torque(omega_stock))
+        stock_t = {"stock_torque_std_Nm": stock_t["torque_std_Nm"],
+                   "stock_torque_amplitude_Nm": stock_t["torque_amplitude_Nm"]}
+    else:
+        omega_stock = reference.omega_stock_rad_s
+        stock_t = {k: reference.metrics[k] for k in ("stock_torque_std_Nm", "stock_torque_amplitude_Nm")}
+        metrics.update({f"{key}_{m}": reference.metrics[f"{key}_{m}"] for key in ("bare", "stock")
+                        for m in ("velocity_std_rad_s", "velocity_amplitude_rad_s", "speed_fluctuation_coefficient")})
     res_t = torque_metrics(Te - Tm)
-    metrics.update(stock_torque_std_Nm=stock_t["torque_std_Nm"], stock_torque_amplitude_Nm=stock_t["torque_amplitude_Nm"],
+    metrics.update(**stock_t,
                    residual_torque_std_Nm=res_t["torque_std_Nm"], residual_torque_amplitude_Nm=res_t["torque_amplitude_Nm"],
                    friction_loss_J_per_cycle=friction_loss, mechanism_cycle_work_J=float(h * Tm.sum()),
                    mechanism_torque_peak_Nm=float(np.abs(Tm).max()), load_torque_Nm=bal.load_torque_Nm,
@@ -453,7 +469,7 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True) -> Evalua
     metrics["elements"] = {"roller": hw.roller.designation, "gears": f"m{hw.gear_module_m * 1e3:g} "
                            f"{hw.crank_teeth}/{hw.cam_teeth}, {hw.face_width_m * 1e3:g} mm, {hw.gear_material.key}",
                            "speed_range_rpm": [float(speeds.min()), float(speeds.max())], "speeds": speed_table}
-    return Evaluation(th, Te, Tm, stock.omega_rad_s, bal.omega_rad_s, metrics, cons, spring_rec, cam_rec,
+    return Evaluation(th, Te, Tm, omega_stock, bal.omega_rad_s, metrics, cons, spring_rec, cam_rec,
                       bool(bal.stalled))
 
 
