@@ -1,7 +1,7 @@
 """The coarse copy of problems/gx120_optimal.toml shared by the slower end-to-end tests.
 
-4° NLP grid, 1° engine and verification step, 36 lift nodes, no as-built draws (the tests
-that check the as-built Monte Carlo ask for theirs): the same physics about 4× faster than the
+4° NLP grid, 1° engine and verification step, 36 lift nodes, the nominal design (reliability 0) and no
+as-built draws (the tests of the as-built check and the reliability loop ask for theirs): the same physics about 4× faster than the
 shipped problem. Its continuous solve is done once per
 session (``coarse_design`` in tests/conftest.py).
 """
@@ -12,10 +12,10 @@ from pathlib import Path
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 COARSE = (("crank_step_deg", "1.0"), ("grid_step_deg", "4.0"), ("verify_step_deg", "1.0"), ("nodes", "36"),
-          ("draws", "0"))
+          ("draws", "0"), ("reliability", "0.0"))
 #: Coarser still (24 nodes, 8° NLP grid): a few seconds per solve, for multi-start and infeasibility tests.
 VERY_COARSE = (("crank_step_deg", "1.0"), ("grid_step_deg", "8.0"), ("verify_step_deg", "1.0"), ("nodes", "24"),
-               ("draws", "0"))
+               ("draws", "0"), ("reliability", "0.0"))
 
 
 def coarse_optimal_text(settings=COARSE) -> str:

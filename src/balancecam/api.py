@@ -23,10 +23,15 @@ Cardoso et al., *Energies* 18(13) 3256, 2025.
 from __future__ import annotations
 
 import dataclasses
+import sys
 from pathlib import Path
 
 import numpy as np
 
+from .asbuilt import next_backoffs
+from .constraints import REGISTRY
+from .optimize.config import BackoffConfig
+from .optimize.solve import neighbour_start
 from .output import result_dir, write_json
 from .pipeline import as_built_check, discrete_design, solve_and_record, write_discrete_csv
 from .problem import load_problem
@@ -157,7 +162,27 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     """
     if isinstance(problem, (str, Path)):
         problem = load_problem(problem)
-    outcome, record = solve_and_record(problem, progress=progress)
+    design = _solve_once(problem, discrete, progress, workers)
+    lim = problem.design.constraints
+    draws = problem.design.tolerances.draws if as_built is None else int(as_built)
+    reliability = None
+    if design.status == "optimal" and lim.reliability > 0:
+        design, reliability = _reliability_loop(problem, design, discrete, progress, workers)
+        draws = draws or lim.reliability_draws
+    if design.status == "optimal" and draws > 0:
+        ab = _as_built(design, draws, progress=progress)
+        design.record["as_built"], design.as_built_rows = ab.record, ab.rows
+    if reliability is not None:
+        reliability["achieved_on_fresh_draws"] = bool(
+            design.record.get("as_built", {}).get("all_checks_pass_probability", 0.0) >= lim.reliability)
+        design.record["reliability"] = reliability
+    return design
+
+
+def _solve_once(problem, discrete, progress, workers, init=None) -> Design:
+    """The continuous solve (from ``init``, :func:`balancecam.optimize.solve.neighbour_start`, when given), the
+    buyable-spring search and the phase record: one design of ``problem``."""
+    outcome, record = solve_and_record(problem, progress=progress, init=init)
     search = None
     use = problem.design.discrete.enabled if discrete is None else bool(discrete)
     if outcome.status == "optimal" and use:
@@ -165,13 +190,72 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     if outcome.status == "optimal":
         record["phase_sensitivity"] = phase_record(outcome.cycle, outcome.mechanism)
     solved = search.problem if search is not None and search.best is not None and search.problem else problem
-    draws = problem.design.tolerances.draws if as_built is None else int(as_built)
-    rows = None
-    if outcome.status == "optimal" and draws > 0:
-        ab = as_built_check(solved, outcome.mechanism, draws, progress=progress,
-                            flywheel_kg_m2=float(record["variables"]["flywheel_inertia_kg_m2"]))
-        record["as_built"], rows = ab.record, ab.rows
-    return Design(solved, outcome, record, search, rows)
+    return Design(solved, outcome, record, search)
+
+
+def _as_built(design: Design, draws: int, *, seed=None, progress=True):
+    return as_built_check(design.problem, design.outcome.mechanism, draws, seed=seed, progress=progress,
+                          flywheel_kg_m2=float(design.record["variables"]["flywheel_inertia_kg_m2"]))
+
+
+def _reliability_loop(problem, design: Design, discrete, progress, workers):
+    """Back the failing checks' limits off until ``design.constraints.reliability`` of the draws pass every check.
+
+    Each iteration checks ``reliability_draws`` as-built mechanisms (seed ``design.tolerances.seed + 1``, so
+    the final check's draws are fresh), backs off each failing check the NLP holds by its shortfall
+    (:func:`balancecam.asbuilt.next_backoffs`) and solves again. It stops when the share is reached, when
+    no check the NLP holds is short (the rest are check-only rows), when a re-solve finds no design, or
+    after ``reliability_iterations``.
+
+    Returns
+    -------
+    (Design, dict)
+        The last design found and ``design.json["reliability"]``: the target, each iteration's back-offs,
+        pass share and residual, and why it stopped.
+    """
+    lim = problem.design.constraints
+    movable = {c.name for c in REGISTRY if c.in_nlp}
+    backoffs = {b.constraint: b.fraction for b in lim.backoff}
+    seed = problem.design.tolerances.seed + 1
+    history, stop = [], "iterations exhausted"
+    for it in range(lim.reliability_iterations + 1):
+        ab = _as_built(design, lim.reliability_draws, seed=seed, progress=progress)
+        share = ab.record["all_checks_pass_probability"]
+        history.append({"iteration": it, "backoff": dict(backoffs), "all_checks_pass_probability": share,
+                        "least_passed": ab.record["least_passed"],
+                        "residual_velocity_std_rad_s": design.metrics["residual_velocity_std_rad_s"]})
+        if progress:
+            print(f"[{problem.name}] reliability {it}: {100 * share:.1f} % of {lim.reliability_draws} draws pass "
+                  f"every check (target {100 * lim.reliability:g} %), residual "
+                  f"{design.metrics['residual_velocity_std_rad_s']:.4f} rad/s", file=sys.stderr, flush=True)
+        if share >= lim.reliability:
+            stop = "reached"
+            break
+        if it == lim.reliability_iterations:
+            break
+        new = next_backoffs(backoffs, ab.margins, lim.reliability, movable)
+        if new == backoffs:
+            stop = ("the checks still short are not held by the NLP: "
+                    + ", ".join(n for n in ab.record["least_passed"] if n not in movable))
+            break
+        trial = _solve_once(_with_backoffs(problem, new), discrete, progress, workers,
+                            init=neighbour_start(design.outcome))
+        if trial.status != "optimal":
+            stop = (f"no design holds the back-offs {', '.join(f'{k} {v:.3g}' for k, v in new.items())}: "
+                    f"{trial.status} ({', '.join((trial.record.get('conflicts') or {}).keys()) or 'see conflicts'})")
+            history.append({"iteration": it + 1, "backoff": dict(new), "status": trial.status,
+                            "conflicts": trial.record.get("conflicts")})
+            break
+        design, backoffs = trial, new
+    return design, {"target": lim.reliability, "draws_per_iteration": lim.reliability_draws, "seed": seed,
+                    "backoff": backoffs, "iterations": history, "stopped": stop}
+
+
+def _with_backoffs(problem, backoffs: dict):
+    """``problem`` with ``design.constraints.backoff`` set to ``backoffs`` (name → fraction)."""
+    lim = dataclasses.replace(problem.design.constraints,
+                              backoff=tuple(BackoffConfig(k, float(v)) for k, v in sorted(backoffs.items())))
+    return problem.replace(design=dataclasses.replace(problem.design, constraints=lim))
 
 
 def buyable_spring(problem, design: Design, *, progress: bool = False, workers: int = 1) -> Design:

@@ -215,10 +215,61 @@ def _check_chunk(indices):
 
 @dataclasses.dataclass
 class AsBuiltResult:
-    """What :func:`as_built` found: the record section, and one row per draw for ``as_built.csv``."""
+    """What :func:`as_built` found: the record section, one row per draw for ``as_built.csv``, and each check's
+    relative margin to its nominal limit per draw (+ = inside), in draw order."""
 
     record: dict
     rows: list
+    margins: dict = dataclasses.field(default_factory=dict)
+
+
+def next_backoffs(current: dict, margins: dict, reliability: float, movable) -> dict:
+    r"""The back-offs that should bring each failing check to its share of ``reliability``.
+
+    Parameters
+    ----------
+    current : dict
+        Constraint name → the back-off fraction the design was solved with [-].
+    margins : dict
+        Constraint name → the draws' relative margins to the nominal limit (:attr:`AsBuiltResult.margins`).
+    reliability : float
+        Share of the draws that must pass every check [-].
+    movable : collection of str
+        The constraints the NLP holds (a check-only row cannot be backed off).
+
+    Returns
+    -------
+    dict
+        Name → fraction; unchanged for the checks that reach their share.
+
+    Notes
+    -----
+    With K checks that fail in some draw, each gets the share t = 1 − (1 − R)/K
+    (the union bound: if each fails in at most (1 − R)/K of the draws, every
+    check passes in at least R of them). A check whose pass rate is below t
+    is aimed at t' = 1 − (1 − R)/(2K), half its allowed failures, so that the
+    next solve, whose draws spread a little differently, still clears t. Its
+    (1 − t') quantile of margins m_q < 0; holding the design |m_q| further
+    inside moves that quantile to zero when the draws' spread about the design
+    stays as it was (first order), so
+
+    .. math:: b' = b + 1.1\,\max(0, −m_q) + 10^{-3}
+
+    with 10 % and 0.1 % more for the noise of a finite sample. (Aimed at t
+    itself, the shipped laser design crept up by a few tenths of a per cent
+    per re-solve: 90.8, 98.2, 98.8 % against 99 %.)
+    """
+    failing = [n for n, m in margins.items() if np.any(np.asarray(m) < 0)]
+    share = 1.0 - (1.0 - reliability) / max(len(failing), 1)
+    aim = 1.0 - (1.0 - reliability) / (2 * max(len(failing), 1))
+    out = dict(current)
+    for name in failing:
+        m = np.asarray(margins[name], dtype=float)
+        if name not in movable or np.mean(m >= 0) >= share:
+            continue
+        q = float(np.quantile(m, 1.0 - aim))
+        out[name] = out.get(name, 0.0) + 1.1 * max(0.0, -q) + 1e-3
+    return out
 
 
 def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int, seed: int | None = None,
@@ -334,7 +385,8 @@ def _summarise(table, dev, results, nominal, draws, seed, tol, workers, seconds)
                 row[key] = float(arr[i])
         row["profile_rms_m"] = float(math.sqrt(0.5 * np.sum(dev["profile_coefficients"][i, 1:] ** 2)))
         rows.append(row)
-    return AsBuiltResult(record, rows)
+    margins = {name: np.array([results[i]["margins"].get(name, math.inf) for i in idx]) for name in names}
+    return AsBuiltResult(record, rows, margins)
 
 
 def _finite(v):

@@ -1069,9 +1069,14 @@ def enabled(lim, q=None) -> list[Constraint]:
     return [c for c in REGISTRY if c.enabled(lim, q)]
 
 
+def backoff_of(lim, name: str) -> float:
+    """The extra inward fraction ``design.constraints.backoff`` gives the constraint ``name`` [-] (0 if none)."""
+    return float(sum(b.fraction for b in getattr(lim, "backoff", ()) if b.constraint == name))
+
+
 def limit_of(c: Constraint, q, lim, fraction: float):
-    """The limit of ``c`` tightened by ``fraction`` (margin + back-off)."""
-    return tighten(c.limit(q, lim), c.kind, fraction, c.scale)
+    """The limit of ``c`` tightened by ``fraction`` (margin + back-off) and the constraint's own back-off."""
+    return tighten(c.limit(q, lim), c.kind, fraction + backoff_of(lim, c.name), c.scale)
 
 
 # ---------------------------------------------------------------------------
@@ -1176,5 +1181,5 @@ def check_records(lim, q_design: dict, q_geometry: dict, states: list[tuple[str,
             best = cand[0]
         name, v, q = best
         nominal = c.limit(q, lim)
-        out[c.name] = record(c, v, tighten(nominal, c.kind, fraction, c.scale), nominal, name)
+        out[c.name] = record(c, v, tighten(nominal, c.kind, fraction + backoff_of(lim, c.name), c.scale), nominal, name)
     return out

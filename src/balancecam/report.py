@@ -269,6 +269,25 @@ def as_built_blocks(blocks: list, ab: dict | None, folder: Path) -> None:
     blocks.append(("p", "Each draw's deviations, residual and failed checks: `as_built.csv`."))
 
 
+def reliability_blocks(blocks: list, rel: dict | None) -> None:
+    """The reliability loop of a record (``design.json["reliability"]``): back-offs and iterations."""
+    if not rel:
+        return
+    blocks.append(("h2", f"Reliability {100 * rel['target']:g} %: limits backed off until the draws pass"))
+    blocks.append(("p", f"Each iteration checks {rel['draws_per_iteration']} as-built mechanisms (seed {rel['seed']}), "
+                        f"backs off each failing check the NLP holds by its shortfall and solves again; the as-built "
+                        f"section above is checked on fresh draws. Stopped: {rel['stopped']}; on fresh draws the "
+                        f"target is {'met' if rel.get('achieved_on_fresh_draws') else '**not met**'}."))
+    blocks.append(_table(("iteration", "pass every check [%]", "residual speed std [rad/s]", "least passed"),
+                         [(str(h["iteration"]), _fmt(100 * h["all_checks_pass_probability"], digits=3)
+                           if "all_checks_pass_probability" in h else h.get("status", ""),
+                           _fmt(h.get("residual_velocity_std_rad_s")), ", ".join(h.get("least_passed", [])[:3]))
+                          for h in rel["iterations"]]))
+    if rel["backoff"]:
+        blocks.append(_table(("constraint", "back-off (fraction of its limit, on top of limit_margin)"),
+                             [(k, _percent(v)) for k, v in sorted(rel["backoff"].items())]))
+
+
 def design_verdict(record: dict) -> tuple[str, str, str]:
     """The worst verdict of every check and warning of a design record.
 
@@ -397,6 +416,7 @@ def report_blocks(record: dict, folder: Path) -> list:
                             f"(−, nominal, +), {_fmt(ps['ratio_worst_to_nominal'], digits=3)} × nominal at worst. "
                             f"{ps['alignment']}"))
     as_built_blocks(blocks, r.get("as_built"), folder)
+    reliability_blocks(blocks, r.get("reliability"))
     el = r.get("elements") or {}
     if el.get("speeds"):
         blocks.append(("h2", "Machine elements across the speed range"))

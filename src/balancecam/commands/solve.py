@@ -73,6 +73,10 @@ def run(args) -> int:
     bad = [k for k, c in record["constraints"].items() if not c["satisfied"]]
     if bad:
         print(f"  constraints violated at the verification step: {', '.join(bad)}")
+    rel = record.get("reliability")
+    if rel:
+        print(f"  reliability {100 * rel['target']:g} %: {rel['stopped']} after {len(rel['iterations']) - 1} re-solve(s); "
+              f"back-offs " + (", ".join(f"{k} {100 * v:.2g} %" for k, v in sorted(rel["backoff"].items())) or "none"))
     if record.get("as_built"):
         print("  " + as_built_line(record["as_built"]))
     print(f"wrote {out}/")

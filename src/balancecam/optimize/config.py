@@ -14,7 +14,11 @@ import math
 from ..engine.config import LoadConfig
 from ..errors import ProblemError
 from ..flywheel import SPEED_FLUCTUATION_CLASSES
+from ..constraints import REGISTRY
 from ..schema import param, section
+
+#: The registry's constraint names (``design.constraints.backoff``).
+CONSTRAINT_NAMES = tuple(c.name for c in REGISTRY)
 
 # name: (unit, lower, upper, value, ref, doc) — defaults for the GX120-size envelope
 VARIABLES = {
@@ -92,6 +96,13 @@ class LiftConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class BackoffConfig:
+    """One registry constraint held further inside its limit (``design.constraints.backoff``)."""
+    constraint: str = param(choices=CONSTRAINT_NAMES, doc="The registry constraint (a name of design.json's 'constraints')")
+    fraction: float = param(unit="-", ge=0, doc="Its limit moved this fraction inwards (of the limit, or of the constraint's scale where the limit is 0), on top of limit_margin, in the NLP and in the check (the as-built check still judges the nominal limit)")
+
+
+@dataclasses.dataclass(frozen=True)
 class ConstraintsConfig:
     zero_lift_at_crank_zero: bool = param(False, doc="Pitch radius at crank 0° equals base_radius_m (the thesis' 'initial radius', where its construction starts); false lets the whole profile move")
     max_pressure_angle_deg: float = param(30.0, unit="deg", gt=0, lt=80, doc="Largest pressure angle |ψ|")
@@ -126,6 +137,10 @@ class ConstraintsConfig:
     max_shaking_force_N: float = param(math.inf, unit="N", gt=0, doc="Peak shaking force of the mechanism on the frame (follower inertia + plate unbalance) at max speed, at most (inf = report only)")
     max_gear_power_W: float = param(math.inf, unit="W", gt=0, doc="Peak power through the gear pair at max speed, at most (inf = report only)")
     en13906_coil_gaps: bool = param(True, doc="EN 13906-1 minimum sum of coil gaps at the largest working deflection (dynamic loading)")
+    reliability: float = param(0.0, unit="-", ge=0, lt=1, doc="Share of as-built mechanisms ([design.tolerances]) that must pass every check: after the solve, the as-built Monte Carlo gives each failing check's shortfall, its limit is backed off by it (backoff) and the design solved again, until the draws reach this share or reliability_iterations run out (0 = design at nominal)")
+    reliability_iterations: int = param(4, unit="-", ge=1, le=20, doc="Most re-solves the reliability loop runs")
+    reliability_draws: int = param(500, unit="-", ge=50, le=100000, doc="As-built draws per iteration of the reliability loop (the final check uses design.tolerances.draws, or this when that is 0)")
+    backoff: list[BackoffConfig] = param((), doc="Constraints held further inside their limits ([[design.constraints.backoff]] constraint, fraction); the reliability loop writes its own into the record's 'reliability'")
 
     def check(self, path):
         if self.max_speed_rpm and self.min_speed_rpm > self.max_speed_rpm:

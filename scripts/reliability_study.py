@@ -1,0 +1,97 @@
+"""The cost of reliability: gx120_optimal solved at several reliabilities for two cutting processes.
+
+For each (process, reliability) the shipped problem is solved with ``design.tolerances.process`` and
+``design.constraints.reliability`` replaced (reliability 0 = the nominal design), and its as-built check run
+on ``--draws`` fresh seeded mechanisms. Each design folder goes to ``results/reliability/<process>_r<R>/``;
+the table ``results/reliability/reliability.csv`` and the plot ``reliability_cost.png`` compare them, with
+the process's relative cost (``balancecam.elements.tolerances.PROCESSES``).
+
+Run: ``python scripts/reliability_study.py [--draws 2000] [--out results/reliability]`` (about 25 min on 2 cores).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = (("laser", 0.0), ("laser", 0.5), ("laser", 0.9), ("laser", 0.99), ("ground", 0.0), ("ground", 0.99))
+COLUMNS = ("process", "reliability", "relative_cost", "residual_velocity_std_rad_s", "residual_to_stock_ratio",
+           "all_checks_pass_probability", "ci95_low", "ci95_high", "least_passed", "reliability_stopped",
+           "re_solves", "backoff", "wire_diameter_m", "active_coils", "plate_thickness_m", "seconds")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--draws", type=int, default=2000)
+    ap.add_argument("--out", default=str(ROOT / "results" / "reliability"))
+    args = ap.parse_args(argv)
+
+    from balancecam._plotting import pyplot
+    from balancecam.api import solve
+    from balancecam.elements.tolerances import get_process
+    from balancecam.problem import load_problem
+
+    base = load_problem(ROOT / "problems" / "gx120_optimal.toml")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for process, rel in CASES:
+        t0 = time.perf_counter()
+        d0 = base.design
+        design = dataclasses.replace(
+            d0, constraints=dataclasses.replace(d0.constraints, reliability=rel),
+            tolerances=dataclasses.replace(d0.tolerances, process=process, draws=args.draws))
+        print(f"=== {process}, reliability {rel:g}", file=sys.stderr, flush=True)
+        d = solve(base.replace(design=design), progress=True)
+        name = f"{process}_r{rel:g}"
+        d.write(out / name, force=True)
+        r, ab = d.record, d.record["as_built"]
+        m = r["metrics"]
+        relrec = r.get("reliability") or {}
+        rows.append({"process": process, "reliability": rel, "relative_cost": get_process(process).relative_cost,
+                     "residual_velocity_std_rad_s": m["residual_velocity_std_rad_s"],
+                     "residual_to_stock_ratio": m["residual_to_stock_ratio"],
+                     "all_checks_pass_probability": ab["all_checks_pass_probability"],
+                     "ci95_low": ab["all_checks_ci95"][0], "ci95_high": ab["all_checks_ci95"][1],
+                     "least_passed": " ".join(ab["least_passed"][:3]), "reliability_stopped": relrec.get("stopped", ""),
+                     "re_solves": max(len(relrec.get("iterations", [])) - 1, 0),
+                     "backoff": " ".join(f"{k}={v:.4g}" for k, v in sorted(relrec.get("backoff", {}).items())),
+                     "wire_diameter_m": r["spring"]["wire_diameter_m"], "active_coils": r["spring"]["active_coils"],
+                     "plate_thickness_m": r["cam"]["plate_thickness_m"], "seconds": time.perf_counter() - t0})
+        print(f"=== {name}: {rows[-1]['residual_velocity_std_rad_s']:.4f} rad/s, "
+              f"{100 * rows[-1]['all_checks_pass_probability']:.1f} % of {args.draws} pass", file=sys.stderr, flush=True)
+        with open(out / "reliability.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, COLUMNS)
+            w.writeheader()
+            w.writerows(rows)
+
+    plt = pyplot()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for process, mk in (("laser", "o"), ("ground", "s")):
+        sel = [r for r in rows if r["process"] == process]
+        a1.plot([r["reliability"] for r in sel], [r["residual_velocity_std_rad_s"] for r in sel], mk + "-",
+                label=f"{process} (cost x{get_process(process).relative_cost:g})")
+        a2.plot([r["reliability"] for r in sel], [100 * r["all_checks_pass_probability"] for r in sel], mk + "-",
+                label=process)
+    a1.set_xlabel("design.constraints.reliability")
+    a1.set_ylabel("residual crank-speed std [rad/s]")
+    a1.set_title("what holding the built part costs")
+    a1.legend()
+    a2.plot([0, 1], [0, 100], "k:", lw=0.8, label="asked = achieved")
+    a2.set_xlabel("design.constraints.reliability")
+    a2.set_ylabel(f"as built: pass every check [%] ({args.draws} fresh draws)")
+    a2.set_title("what the built parts achieve")
+    a2.legend()
+    fig.tight_layout()
+    fig.savefig(out / "reliability_cost.png", dpi=110)
+    print(f"wrote {out}/", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

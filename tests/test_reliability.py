@@ -1,0 +1,66 @@
+"""Reliability in the optimisation: per-constraint back-offs in the NLP and the check, and the loop that sets them.
+
+Independent values: the registry's own tightening rule applied by hand to the nominal limit (the record must show
+it), the NLP's solution against the backed-off limit, and the property the back-off rule claims — shifting the
+draws' margins by the new back-off brings each failing check to its share of the reliability.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from _coarse import VERY_COARSE, coarse_problem
+
+from balancecam.api import solve
+from balancecam.asbuilt import next_backoffs
+from balancecam.optimize.config import BackoffConfig
+
+
+def test_a_backoff_holds_the_nlp_and_the_check_further_inside():
+    # the very coarse design sits 0.5 % inside its Hertz limit; a 5 % back-off on top of the 1 % limit_margin
+    # moves the limit to nominal - 6 %, which must hold in the NLP and in the check, the record showing both
+    base = coarse_problem(VERY_COARSE, name="vc_backoff")
+    lim = dataclasses.replace(base.design.constraints, backoff=(BackoffConfig("max_contact_stress_Pa", 0.05),))
+    problem = base.replace(design=dataclasses.replace(base.design, constraints=lim))
+    free = solve(base, discrete=False).record["constraints"]["max_contact_stress_Pa"]
+    d = solve(problem, discrete=False)
+    assert d.status == "optimal"
+    c = d.record["constraints"]["max_contact_stress_Pa"]
+    assert c["nominal_limit"] == pytest.approx(free["nominal_limit"], rel=1e-12)
+    assert free["limit"] == pytest.approx(free["nominal_limit"] * 0.99, rel=1e-12)
+    assert c["limit"] == pytest.approx(c["nominal_limit"] * (1 - 0.06), rel=1e-12)
+    assert c["value"] <= c["limit"] * (1 + 1e-3) and c["satisfied"]
+    assert free["value"] > c["limit"]   # without it the design goes past: the back-off is what moved it
+
+
+def test_backoff_rule_brings_each_failing_check_to_its_share():
+    rng = np.random.default_rng(7)
+    margins = {"max_contact_stress_Pa": 0.01 + 0.02 * rng.standard_normal(2000),   # passes ~69 %
+               "spring_surge_ratio": 0.004 + 0.003 * rng.standard_normal(2000),     # passes ~91 %
+               "min_shaft_fatigue_safety": -0.01 + 0.02 * rng.standard_normal(2000),  # check-only
+               "max_pressure_angle_deg": 0.2 + 0.001 * rng.standard_normal(2000)}   # always passes
+    movable = {"max_contact_stress_Pa", "spring_surge_ratio", "max_pressure_angle_deg"}
+    new = next_backoffs({"spring_surge_ratio": 0.002}, margins, 0.99, movable)
+    share = 1 - 0.01 / 3   # three checks fail in some draw: the union bound splits the 1 % between them
+    for name in ("max_contact_stress_Pa", "spring_surge_ratio"):
+        added = new[name] - (0.002 if name == "spring_surge_ratio" else 0.0)
+        assert added > 0
+        assert np.mean(margins[name] + added >= 0) >= share
+    assert "min_shaft_fatigue_safety" not in new   # the NLP does not hold it: nothing to back off
+    assert "max_pressure_angle_deg" not in new
+
+
+def test_reliability_loop_reaches_its_share_on_fresh_draws():
+    # ground cam: only the spring's tolerances (its surge frequency) make the nominal design fail as built
+    problem = coarse_problem(VERY_COARSE, name="vc_reliable", tolerances__process="ground", tolerances__draws=200,
+                             constraints__reliability=0.99, constraints__reliability_draws=200)
+    d = solve(problem, discrete=False)
+    rel, ab = d.record["reliability"], d.record["as_built"]
+    assert rel["stopped"] == "reached"
+    assert rel["iterations"][0]["all_checks_pass_probability"] < 0.99 <= rel["iterations"][-1]["all_checks_pass_probability"]
+    assert rel["backoff"].get("spring_surge_ratio", 0.0) > 0
+    assert ab["seed"] != rel["seed"] and ab["draws"] == 200   # the final check's draws are not the loop's
+    assert rel["achieved_on_fresh_draws"] == (ab["all_checks_pass_probability"] >= 0.99)
+    assert ab["all_checks_pass_probability"] >= 0.99
+    c = d.record["constraints"]["spring_surge_ratio"]
+    assert c["limit"] > c["nominal_limit"] * 1.01   # the limit it was solved to is tighter than the margin alone
