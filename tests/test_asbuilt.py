@@ -26,12 +26,14 @@ from balancecam.problem import load_problem
 from balancecam.report import design_verdict
 
 ROOT = Path(__file__).resolve().parents[1]
-DESIGN = ROOT / "results" / "gx120_optimal"
+#: The nominal design of gx120_optimal (reliability 0: the design before issue 28), 1.5 % inside its Hertz limit
+#: (scripts/reliability_study.py writes it).
+DESIGN = ROOT / "results" / "reliability" / "laser_r0"
 
 
 @pytest.fixture(scope="module")
 def shipped():
-    """The shipped gx120_optimal design on its problem, with its checking cycle (0.5° step)."""
+    """The nominal gx120_optimal design on its problem, with its checking cycle (0.5° step)."""
     problem = load_problem(ROOT / "problems" / "gx120_optimal.toml")
     points = [c for _, _, c in operating_points(problem, problem.design.solver.verify_step_deg)]
     mech, _ = mechanism_from_design(DESIGN, problem, points[0].gear_ratio)
@@ -208,3 +210,17 @@ def test_reference_lends_stock_figures_and_changes_nothing_else(shipped):
         if isinstance(v, float):
             assert lent.metrics[k] == pytest.approx(v, rel=1e-12, abs=1e-15), k
     assert {k: c["value"] for k, c in lent.constraints.items()} == {k: c["value"] for k, c in full.constraints.items()}
+
+
+def test_hub_screw_holes_count_in_the_hub_web():
+    # ISO 273 medium clearance hole of M5: 5.5 mm; on a 15 mm circle its outer edge is at 15 + 2.75 = 17.75 mm,
+    # beyond the 17 mm bore's keyway bottom (8.5 + 2.3 = 10.8 mm): the web is measured from the hole
+    from balancecam.constraints import hardware_from_config
+    from balancecam.elements import hub
+
+    problem = load_problem(ROOT / "problems" / "gx120_optimal.toml")
+    assert hub.get_thread("M5").clearance_hole_m == pytest.approx(5.5e-3, rel=1e-12)
+    hw = hardware_from_config(problem.mechanism, 2.0)
+    assert hw.hub_radius_m == pytest.approx(0.01775, rel=1e-12)
+    no_screws = dataclasses.replace(problem.mechanism, cam=dataclasses.replace(problem.mechanism.cam, hub_screws=0))
+    assert hardware_from_config(no_screws, 2.0).hub_radius_m == pytest.approx(0.0085 + 0.0023, rel=1e-12)

@@ -481,7 +481,9 @@ def test_overspeed_fails_the_surge_limits(solved):
     # resonance its end force swings by hundreds of newtons, so the contact force is lost
     # (min_contact_force_N) and the Hertz stress rises while its allowable falls with the cycles of
     # 1000 h at 6000 rpm (Z_N of 1.8e8 turns). The rod's side force and the camshaft's load grow with
-    # them (their fatigue rows fail), and the gears' pitch line leaves the oil bath's range.
+    # them (their fatigue rows fail), and the gears' pitch line leaves the oil bath's range. Since the hub
+    # screws' holes count in the hub web (issue 28) the design's lift keeps 4 mm more radius at its low point;
+    # its forces past resonance now also take the roller past C0 and the camshaft bearing below its life.
     problem, out, env = solved
     mech = out.mechanism
     limits = dataclasses.replace(problem.design.constraints, max_speed_rpm=6000.0)
@@ -493,7 +495,8 @@ def test_overspeed_fails_the_surge_limits(solved):
     assert fails == {"spring_surge_ratio", "spring_min_force_N", "spring_fatigue_safety_factor",
                      "spring_max_shear_stress_Pa", "min_roller_life_h", "max_bush_pv_a_Pa_m_s",
                      "min_contact_force_N", "max_contact_stress_Pa", "min_rod_fatigue_safety",
-                     "min_shaft_fatigue_safety", "max_pitch_line_speed_m_s"}
+                     "min_shaft_fatigue_safety", "max_pitch_line_speed_m_s", "max_roller_load_N",
+                     "min_shaft_bearing_life_h"}
     # the pitch line at 6000 rpm: ω r₁ = 628 rad/s × 30 mm = 18.8 m/s, past an oil bath's 15 m/s
     np.testing.assert_allclose(ev.constraints["max_pitch_line_speed_m_s"]["value"], 6000 * math.pi / 30 * 0.030,
                                rtol=1e-12)

@@ -161,7 +161,7 @@ def _nominal_margin(name: str, rec: dict) -> float:
     c = cons_.BY_NAME[name]
     if rec.get("unchecked") or rec["value"] is None:
         return math.inf
-    return cons_._relative_margin(c, rec["value"], rec["nominal_limit"])
+    return cons_.relative_margin(c, rec["value"], rec["nominal_limit"])
 
 
 def check_one(points, mech: Mechanism, limits, references=None) -> dict:

@@ -175,6 +175,14 @@ class Hardware:
     guide_heat_conductance_W_K: float = 0.0
     ambient_temperature_C: float = 40.0
     hub_joint_capacity_Nm: float = 0.0
+    hub_hole_radius_m: float = 0.0
+
+    @property
+    def hub_radius_m(self) -> float:
+        """Outermost radius the plate's hub cuts away: the keyway's bottom, or the hub screws' clearance holes
+        (circle radius + d_h/2, ISO 273 medium), whichever is further out [m]; min_hub_web_m holds the cam
+        surface min_web_m beyond it."""
+        return max(0.5 * self.bore_diameter_m + self.keyway_depth_m, self.hub_hole_radius_m)
 
     @property
     def guide_temperature_limit_C(self) -> float:
@@ -283,6 +291,8 @@ def hardware_from_config(mech_cfg, gear_ratio: float, *, plate_thickness_m: floa
         crank_side_inertia_kg_m2=mech_cfg.inertia.crank_side_kg_m2, cam_side_inertia_kg_m2=mech_cfg.inertia.cam_side_kg_m2,
         guide_heat_conductance_W_K=f.guide_heat_conductance_W_K, ambient_temperature_C=f.ambient_temperature_C,
         hub_joint_capacity_Nm=_hub_joint_capacity(c),
+        hub_hole_radius_m=(c.hub_screw_circle_radius_m + 0.5 * hub.get_thread(c.hub_screw_thread).clearance_hole_m
+                           if c.hub_screws else 0.0),
         **_camshaft(mech_cfg.camshaft, c.bore_diameter_m))
 
 
@@ -781,7 +791,7 @@ REGISTRY: tuple[Constraint, ...] = (
                doc="Largest cam-surface radius (envelope)"),
     Constraint("min_hub_web_m", "hub", "design", "min", "m", ("mm", 1e3), "design.constraints.min_web_m",
                value=lambda q: q["base_circle_radius_m"] - q["hub_radius_m"], limit=lambda q, lim: lim.min_web_m,
-               scale=1e-3, doc="Material between the keyway and the smallest cam-surface radius"),
+               scale=1e-3, doc="Material between the hub's cut (the keyway, or the hub screws' clearance holes) and the smallest cam-surface radius"),
     Constraint("initial_radius_m", "cam", "design", "max", "m", ("mm", 1e3),
                "design.constraints.zero_lift_at_crank_zero",
                value=lambda q: np.abs(q["lift_at_crank_zero_m"]), limit=lambda q, lim: 1e-6,
@@ -929,13 +939,13 @@ REGISTRY: tuple[Constraint, ...] = (
                doc="Rating life L10h of the more loaded camshaft bearing (ISO 281), roller load and mesh force"),
     Constraint("min_shaft_fatigue_safety", "camshaft", "state", "min", "-", ("", 1.0),
                "mechanism.camshaft (material, keyseat) / design.constraints.shaft_fatigue_safety_factor",
-               value=lambda q: _shaft_fatigue_safety(q), limit=lambda q, lim: lim.shaft_fatigue_safety_factor,
+               value=lambda q: shaft_fatigue_safety(q), limit=lambda q, lim: lim.shaft_fatigue_safety_factor,
                scale=0.1, enabled=lambda lim, q: lim.shaft_fatigue_safety_factor > 0, in_nlp=False,
                doc="Camshaft at the keyseat under the cam, rotating bending and the cam torque, DE-Goodman "
                    "(Shigley Eq. 7-7); checked, not held by the NLP"),
     Constraint("min_rod_fatigue_safety", "follower", "state", "min", "-", ("", 1.0),
                "mechanism.follower.rod_material, rod_notch_factor / design.constraints.rod_fatigue_safety_factor",
-               value=lambda q: _rod_fatigue_safety(q), limit=lambda q, lim: lim.rod_fatigue_safety_factor,
+               value=lambda q: rod_fatigue_safety(q), limit=lambda q, lim: lim.rod_fatigue_safety_factor,
                # pointwise K_f |σ(φ)| n ≤ S_e: conservative against Goodman on the cycle's amplitude and mean
                # (σ_a/S_e + |σ_m|/S_ut ≤ (σ_a + |σ_m|)/S_e = max|σ|/S_e, since S_e < S_ut)
                smooth=lambda q, L: _abs_le_one(q["hw"].rod_notch_factor * L * rod.rod_bending_stress(
@@ -1007,7 +1017,7 @@ REGISTRY: tuple[Constraint, ...] = (
 BY_NAME = {c.name: c for c in REGISTRY}
 
 
-def _rod_fatigue_safety(q):
+def rod_fatigue_safety(q):
     """Modified-Goodman safety of the rod over one cycle's moment (NumPy)."""
     m = np.asarray(q["rod_moment_Nm"], dtype=float)
     hw = q["hw"]
@@ -1039,7 +1049,7 @@ def _anti_backlash_ratio(q):
     return q["hw"].anti_backlash_torque_Nm / t_rev if t_rev > 0 else math.inf
 
 
-def _shaft_fatigue_safety(q):
+def shaft_fatigue_safety(q):
     """DE-Goodman safety of the camshaft at the keyseat over one cycle (NumPy)."""
     hw = q["hw"]
     m = float(np.max(np.abs(q["shaft_moment_Nm"])))
@@ -1112,7 +1122,7 @@ def record(c: Constraint, value, limit, nominal_limit, where: str = "") -> dict:
     return rec
 
 
-def _relative_margin(c: Constraint, value, limit) -> float:
+def relative_margin(c: Constraint, value, limit) -> float:
     """Margin of ``value`` to ``limit`` over the limit's size (or the constraint's scale), + = inside."""
     limit = float(limit)
     if not math.isfinite(limit):
@@ -1176,7 +1186,7 @@ def check_records(lim, q_design: dict, q_geometry: dict, states: list[tuple[str,
         if finite:
             # the state with the least margin to its own limit (a limit may change with the state's speed,
             # as the contact allowable with its cycles does); equal limits: the worst value
-            best = min(finite, key=lambda x: _relative_margin(c, x[1], c.limit(x[2], lim)))
+            best = min(finite, key=lambda x: relative_margin(c, x[1], c.limit(x[2], lim)))
         else:
             best = cand[0]
         name, v, q = best

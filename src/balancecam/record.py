@@ -18,6 +18,7 @@ from . import spring as sp
 from ._plotting import pyplot
 from .asbuilt import CSV_COLUMNS
 from .bench import phase_sensitivity
+from .elements.tolerances import get_process
 from .errors import UserError
 from .export import export_cam, write_cam_png
 from .flywheel_study import plot_transients
@@ -127,7 +128,8 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
                          spring=spring, formats=formats, bore_diameter=cfg.bore_diameter_m,
                          keyway_width=cfg.keyway_width_m or None, keyway_depth=cfg.keyway_depth_m or None,
                          title=f"balancecam {problem.name}", plate=record.get("cam"),
-                         source=str(problem.path) if problem.path else problem.name)
+                         source=str(problem.path) if problem.path else problem.name,
+                         manufacture=cam_manufacture(problem))
         files += res["files"]
         record["export"] = {"files": res["files"], **{k: v for k, v in res.get("info", {}).items()
                                                        if isinstance(v, (int, float, str, bool))}}
@@ -146,6 +148,18 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
     record["files"] = sorted(set(files + ["design.json"]))
     write_json(out / "design.json", record)
     return record["files"]
+
+
+def cam_manufacture(problem) -> dict | None:
+    """The drawing's process, profile tolerance and finish: the ``[design.tolerances]`` process the as-built
+    check assumed (:data:`balancecam.elements.tolerances.PROCESSES`), or None without a ``[design]``."""
+    if problem.design is None:
+        return None
+    tol = problem.design.tolerances
+    proc = get_process(tol.process)
+    return {"process": proc.key, "profile_tolerance_m": tol.profile_band_m or proc.profile_band_m,
+            "finish_ra_m": proc.finish_ra_m,
+            "note": "as the as-built check assumed (design.tolerances)"}
 
 
 def write_as_built(out: Path, summary: dict, rows: list, *, plots: bool = True) -> list[str]:
@@ -194,7 +208,8 @@ def plot_as_built(path: Path, summary: dict, rows: list) -> str:
     hi = np.array([c["ci95"][1] for _, c in checks][::-1])
     y = np.arange(len(names))
     a2.barh(y, 100 * p, color=["tab:green" if v >= 0.99 else "tab:orange" if v >= 0.9 else "tab:red" for v in p])
-    a2.errorbar(100 * p, y, xerr=[100 * (p - lo), 100 * (hi - p)], fmt="none", ecolor="k", capsize=2, lw=0.8)
+    a2.errorbar(100 * p, y, xerr=[100 * np.maximum(p - lo, 0.0), 100 * np.maximum(hi - p, 0.0)], fmt="none", ecolor="k",
+                capsize=2, lw=0.8)
     a2.axvline(99.0, color="k", ls=":", lw=0.8)
     a2.set_yticks(y, names, fontsize=8)
     a2.set_xlim(0, 100)

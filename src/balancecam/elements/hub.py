@@ -25,7 +25,7 @@ from ._tables import lookup
 
 MM = 1e-3
 
-__all__ = ["ParallelKey", "DIN6885_KEYS", "key_for_shaft", "keyway_for_bore", "key_pressure", "key_shear_stress",
+__all__ = ["ParallelKey", "get_thread", "CLEARANCE_HOLES_MM", "DIN6885_KEYS", "key_for_shaft", "keyway_for_bore", "key_pressure", "key_shear_stress",
            "key_bearing_height", "key_bearing_length", "Thread", "METRIC_THREADS", "PROPERTY_CLASSES",
            "assembly_preload", "ASSEMBLY_PRELOADS", "TIGHTENING_FACTORS", "minimum_preload",
            "friction_torque_capacity", "dowel_shear_stress"]
@@ -340,6 +340,11 @@ class Thread:
     source: str
 
     @property
+    def clearance_hole_m(self) -> float:
+        """Clearance hole d_h, ISO 273 medium series (M4 4.5, M5 5.5, M6 6.6, M8 9, M10 11, M12 13.5 mm) [m]."""
+        return CLEARANCE_HOLES_MM[round(self.diameter_m * 1e3)] * MM
+
+    @property
     def pitch_diameter_m(self) -> float:
         """d₂ = d − 0.649519 P [m] (ISO 724)."""
         return self.diameter_m - 0.649519 * self.pitch_m
@@ -357,6 +362,9 @@ class Thread:
 
 _SRC_THREAD = ("ISO 261/262 coarse pitches (M4 0.7, M5 0.8, M6 1, M8 1.25, M10 1.5, M12 1.75 mm); d2, d3 from "
                "ISO 724, A_s from ISO 898-1 (M5: 14.2 mm^2, M8: 36.6 mm^2 as the ISO 898-1 table lists)")
+
+#: Clearance holes for bolts and screws, ISO 273:1979 medium series, by nominal diameter [mm].
+CLEARANCE_HOLES_MM = {4: 4.5, 5: 5.5, 6: 6.6, 8: 9.0, 10: 11.0, 12: 13.5}
 
 #: Metric threads for plate-to-hub screws (coarse, and the fine pitches of the check).
 METRIC_THREADS: dict[str, Thread] = {
@@ -381,7 +389,8 @@ PROPERTY_CLASSES: dict[str, tuple[float, str]] = {
 }
 
 
-def _thread(designation) -> Thread:
+def get_thread(designation) -> Thread:
+    """The :data:`METRIC_THREADS` row ``designation`` ("M5"; a one-line error lists the known ones)."""
     return lookup(METRIC_THREADS, designation, Thread, "thread", lambda k: k.strip().replace(" ", "").replace("X", "x"))
 
 
@@ -423,7 +432,7 @@ def assembly_preload(thread, property_class: str, thread_friction: float = 0.12,
     (catalogue p. 685): M8x1 8.8 at μ 0.12: 20.2 kN, 10.9: 29.7 kN;
     M10x1.25: 31.6 / 46.4 kN; M12x1.25: 48.0 / 70.5 kN.
     """
-    t = _thread(thread)
+    t = get_thread(thread)
     if property_class not in PROPERTY_CLASSES:
         raise UserError(f"property class {property_class!r}: use one of {', '.join(PROPERTY_CLASSES)}")
     rp = PROPERTY_CLASSES[property_class][0]

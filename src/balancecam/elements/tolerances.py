@@ -233,4 +233,5 @@ def wilson_interval(passes: int, n: int, confidence: float = 0.95):
     den = 1.0 + z * z / n
     mid = (p + z * z / (2 * n)) / den
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return (max(0.0, mid - half), min(1.0, mid + half))
+    # the interval holds p̂ (to rounding: p̂ = 1 gives mid + half = 1 − 1e-16)
+    return (max(0.0, min(p, mid - half)), min(1.0, max(p, mid + half)))
