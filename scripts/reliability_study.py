@@ -23,13 +23,19 @@ CASES = (("laser", 0.0), ("laser", 0.5), ("laser", 0.9), ("laser", 0.99), ("grou
 COLUMNS = ("process", "reliability", "relative_cost", "residual_velocity_std_rad_s", "residual_to_stock_ratio",
            "all_checks_pass_probability", "ci95_low", "ci95_high", "least_passed", "reliability_stopped",
            "re_solves", "backoff", "wire_diameter_m", "active_coils", "plate_thickness_m", "seconds")
+NUMERIC = ("reliability", "relative_cost", "residual_velocity_std_rad_s", "residual_to_stock_ratio",
+           "all_checks_pass_probability", "ci95_low", "ci95_high", "re_solves", "wire_diameter_m", "active_coils",
+           "plate_thickness_m", "seconds")
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--draws", type=int, default=2000)
     ap.add_argument("--out", default=str(ROOT / "results" / "reliability"))
+    ap.add_argument("--cases", nargs="+", metavar="PROCESS:R",
+                    help="only these cases (e.g. laser:0.99); their rows replace the table's, the rest are kept")
     args = ap.parse_args(argv)
+    cases = CASES if not args.cases else tuple((c.split(":")[0], float(c.split(":")[1])) for c in args.cases)
 
     from balancecam._plotting import pyplot
     from balancecam.api import solve
@@ -39,8 +45,13 @@ def main(argv=None) -> int:
     base = load_problem(ROOT / "problems" / "gx120_optimal.toml")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    table = out / "reliability.csv"
+    kept = []
+    if args.cases and table.is_file():
+        with open(table, newline="") as fh:
+            kept = [{k: (float(v) if k in NUMERIC else v) for k, v in r.items()} for r in csv.DictReader(fh)]
     rows = []
-    for process, rel in CASES:
+    for process, rel in cases:
         t0 = time.perf_counter()
         d0 = base.design
         design = dataclasses.replace(
@@ -65,10 +76,15 @@ def main(argv=None) -> int:
                      "plate_thickness_m": r["cam"]["plate_thickness_m"], "seconds": time.perf_counter() - t0})
         print(f"=== {name}: {rows[-1]['residual_velocity_std_rad_s']:.4f} rad/s, "
               f"{100 * rows[-1]['all_checks_pass_probability']:.1f} % of {args.draws} pass", file=sys.stderr, flush=True)
-        with open(out / "reliability.csv", "w", newline="") as fh:
+        done = {(r["process"], r["reliability"]) for r in rows}
+        order = {c: i for i, c in enumerate(CASES)}
+        merged = sorted(rows + [r for r in kept if (r["process"], r["reliability"]) not in done],
+                        key=lambda r: order.get((r["process"], r["reliability"]), len(order)))
+        with open(table, "w", newline="") as fh:
             w = csv.DictWriter(fh, COLUMNS)
             w.writeheader()
-            w.writerows(rows)
+            w.writerows(merged)
+    rows = merged
 
     plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))

@@ -173,6 +173,11 @@ def test_independent_recheck_agrees_with_the_shipped_record(tmp_path):
     summ, cons_rec = mine["summary"], record["constraints"]
     assert summ["min_roller_life_h"] >= cons_rec["min_roller_life_h"]["limit"]
     assert summ["max_contact_stress_Pa"] <= summ["contact_allowable_Pa"]
-    assert cons_rec["max_contact_stress_Pa"]["limit"] == pytest.approx(summ["contact_allowable_Pa"], rel=0.01)
+    # the recheck's allowable is the nominal one less limit_margin; the record's limit is further inside by the
+    # reliability loop's back-off (issue 28)
+    margin = record["limits"]["limit_margin"]
+    assert cons_rec["max_contact_stress_Pa"]["nominal_limit"] * (1 - margin) == pytest.approx(
+        summ["contact_allowable_Pa"], rel=1e-3)
+    assert cons_rec["max_contact_stress_Pa"]["limit"] < cons_rec["max_contact_stress_Pa"]["nominal_limit"]
     assert summ["min_contact_force_N"] >= cons_rec["min_contact_force_N"]["limit"]
     assert summ["max_key_pressure_Pa"] <= cons_rec["max_key_pressure_Pa"]["limit"]

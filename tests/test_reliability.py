@@ -41,7 +41,7 @@ def test_backoff_rule_brings_each_failing_check_to_its_share():
                "max_pressure_angle_deg": 0.2 + 0.001 * rng.standard_normal(2000)}   # always passes
     movable = {"max_contact_stress_Pa", "spring_surge_ratio", "max_pressure_angle_deg"}
     new = next_backoffs({"spring_surge_ratio": 0.002}, margins, 0.99, movable)
-    share = 1 - 0.01 / 3   # three checks fail in some draw: the union bound splits the 1 % between them
+    share = 1 - 0.01 / 6   # three checks fail in some draw: each is held to half of its union-bound share of the 1 %
     for name in ("max_contact_stress_Pa", "spring_surge_ratio"):
         added = new[name] - (0.002 if name == "spring_surge_ratio" else 0.0)
         assert added > 0

@@ -203,7 +203,9 @@ def _reliability_loop(problem, design: Design, discrete, progress, workers):
 
     Each iteration checks ``reliability_draws`` as-built mechanisms (seed ``design.tolerances.seed + 1``, so
     the final check's draws are fresh), backs off each failing check the NLP holds by its shortfall
-    (:func:`balancecam.asbuilt.next_backoffs`) and solves again. It stops when the share is reached, when
+    (:func:`balancecam.asbuilt.next_backoffs`) and solves again. It stops when its draws fail at most half
+    of what R allows, 1 − (1 − R)/2 (at R itself, the shipped laser design reached 99.0 % of its 500 draws
+    and 98.9 % of 2000 fresh ones), when
     no check the NLP holds is short (the rest are check-only rows), when a re-solve finds no design, or
     after ``reliability_iterations``.
 
@@ -228,15 +230,16 @@ def _reliability_loop(problem, design: Design, discrete, progress, workers):
             print(f"[{problem.name}] reliability {it}: {100 * share:.1f} % of {lim.reliability_draws} draws pass "
                   f"every check (target {100 * lim.reliability:g} %), residual "
                   f"{design.metrics['residual_velocity_std_rad_s']:.4f} rad/s", file=sys.stderr, flush=True)
-        if share >= lim.reliability:
+        if share >= 1.0 - 0.5 * (1.0 - lim.reliability):
             stop = "reached"
             break
         if it == lim.reliability_iterations:
             break
         new = next_backoffs(backoffs, ab.margins, lim.reliability, movable)
         if new == backoffs:
-            stop = ("the checks still short are not held by the NLP: "
-                    + ", ".join(n for n in ab.record["least_passed"] if n not in movable))
+            fixed = [n for n in ab.record["least_passed"] if n not in movable]
+            stop = (f"every failing check the NLP holds passes its share 1 - (1 - R)/2K; {100 * share:.1f} % pass "
+                    f"every check" + (f" (check-only rows short: {', '.join(fixed)})" if fixed else ""))
             break
         trial = _solve_once(_with_backoffs(problem, new), discrete, progress, workers,
                             init=neighbour_start(design.outcome))

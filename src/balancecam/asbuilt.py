@@ -246,26 +246,28 @@ def next_backoffs(current: dict, margins: dict, reliability: float, movable) -> 
     -----
     With K checks that fail in some draw, each gets the share t = 1 − (1 − R)/K
     (the union bound: if each fails in at most (1 − R)/K of the draws, every
-    check passes in at least R of them). A check whose pass rate is below t
-    is aimed at t' = 1 − (1 − R)/(2K), half its allowed failures, so that the
-    next solve, whose draws spread a little differently, still clears t. Its
-    (1 − t') quantile of margins m_q < 0; holding the design |m_q| further
-    inside moves that quantile to zero when the draws' spread about the design
-    stays as it was (first order), so
+    check passes in at least R of them). Each is held to t' = 1 − (1 − R)/(2K),
+    half its allowed failures, so that the next solve, whose draws spread a
+    little differently, and fresh draws still clear t; the loop stops at the
+    matching joint share 1 − (1 − R)/2. A check short of t' has its (1 − t')
+    quantile of margins m_q < 0; holding the design |m_q| further inside moves
+    that quantile to zero when the draws' spread about the design stays as it
+    was (first order), so
 
     .. math:: b' = b + 1.1\,\max(0, −m_q) + 10^{-3}
 
-    with 10 % and 0.1 % more for the noise of a finite sample. (Aimed at t
+    with 10 % and 0.1 % more for the noise of a finite sample. (Held to t
     itself, the shipped laser design crept up by a few tenths of a per cent
-    per re-solve: 90.8, 98.2, 98.8 % against 99 %.)
+    per re-solve, 90.8, 98.2, 98.8 % against 99 %, and stopped with each check
+    at its t and 98.9 % of 1000 fresh draws passing every check: the failures
+    of different checks fell in different draws, where the union bound is tight.)
     """
     failing = [n for n, m in margins.items() if np.any(np.asarray(m) < 0)]
-    share = 1.0 - (1.0 - reliability) / max(len(failing), 1)
     aim = 1.0 - (1.0 - reliability) / (2 * max(len(failing), 1))
     out = dict(current)
     for name in failing:
         m = np.asarray(margins[name], dtype=float)
-        if name not in movable or np.mean(m >= 0) >= share:
+        if name not in movable or np.mean(m >= 0) >= aim:
             continue
         q = float(np.quantile(m, 1.0 - aim))
         out[name] = out.get(name, 0.0) + 1.1 * max(0.0, -q) + 1e-3
