@@ -23,6 +23,7 @@ faster method to agree with.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import dataclasses
 import math
 import multiprocessing
@@ -318,17 +319,12 @@ def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int
     chunks = [list(range(a, min(a + CHUNK, draws))) for a in range(0, draws, CHUNK)]
     results = {}
     _JOB.update(points=points, mech=mech, dev=dev, limits=limits, references=nominal.pop("evaluations"))
+    pooled = workers > 1 and len(chunks) > 1
     try:
-        if workers > 1 and len(chunks) > 1:
-            ctx = multiprocessing.get_context("fork")
-            with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_start) as pool:
-                for done, part in enumerate(pool.map(_check_chunk, chunks), 1):
-                    results.update(part)
-                    if done % max(1, len(chunks) // 10) == 0 or done == len(chunks):
-                        _progress(log, tag, results, len(results), draws, t0)
-        else:
-            for done, idx in enumerate(chunks, 1):
-                results.update(_check_chunk(idx))
+        with (cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
+                                     initializer=_worker_start) if pooled else contextlib.nullcontext()) as pool:
+            for done, part in enumerate((pool.map if pooled else map)(_check_chunk, chunks), 1):
+                results.update(part)
                 if done % max(1, len(chunks) // 10) == 0 or done == len(chunks):
                     _progress(log, tag, results, len(results), draws, t0)
     finally:
@@ -337,7 +333,8 @@ def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int
     return _summarise(table, dev, results, nominal, draws, seed, tol, workers, seconds)
 
 
-def _passes(margin: float) -> bool:
+def _passes(margin):
+    """A relative margin to the nominal limit that passes (scalar or array; 1e-9 of the limit for rounding)."""
     return margin >= -1e-9
 
 
@@ -350,11 +347,12 @@ def _progress(log, tag, results, done, total, t0):
 def _summarise(table, dev, results, nominal, draws, seed, tol, workers, seconds) -> AsBuiltResult:
     idx = sorted(results)
     names = list(nominal["margins"])
+    margins = {name: np.array([results[i]["margins"].get(name, math.inf) for i in idx]) for name in names}
     checks = {}
     all_ok = np.ones(len(idx), bool)
     for name in names:
-        m = np.array([results[i]["margins"].get(name, math.inf) for i in idx])
-        ok = m >= -1e-9
+        m = margins[name]
+        ok = _passes(m)
         all_ok &= ok
         worst = int(np.argmin(m))
         lo, hi = tol_.wilson_interval(int(ok.sum()), len(idx))
@@ -381,13 +379,12 @@ def _summarise(table, dev, results, nominal, draws, seed, tol, workers, seconds)
         r = results[i]
         row = {"draw": i, "residual_velocity_std_rad_s": r["residual_velocity_std_rad_s"],
                "all_checks_pass": bool(all_ok[k]),
-               "failed": [n for n in names if not _passes(r["margins"].get(n, math.inf))]}
+               "failed": [n for n in names if not _passes(margins[n][k])]}
         for key, arr in dev.items():
             if key != "profile_coefficients":
                 row[key] = float(arr[i])
         row["profile_rms_m"] = float(math.sqrt(0.5 * np.sum(dev["profile_coefficients"][i, 1:] ** 2)))
         rows.append(row)
-    margins = {name: np.array([results[i]["margins"].get(name, math.inf) for i in idx]) for name in names}
     return AsBuiltResult(record, rows, margins)
 
 

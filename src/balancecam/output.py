@@ -865,6 +865,16 @@ def write_json(path: str | Path, data: dict) -> None:
     Path(path).write_text(json.dumps(_jsonable(data), indent=2, sort_keys=False) + "\n")
 
 
+def write_rows_csv(path: str | Path, rows: list, columns) -> None:
+    """Write one row per dict of ``rows``, the ``columns`` in order: lists space-joined, floats as %.10g."""
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([" ".join(r[c]) if isinstance(r[c], list) else
+                        (f"{r[c]:.10g}" if isinstance(r[c], float) else r[c]) for c in columns])
+
+
 def write_csv(path: str | Path, columns: dict[str, np.ndarray], fmt: str = "%.10g") -> None:
     """Write equal-length columns with a header row, in the order given."""
     names = list(columns)

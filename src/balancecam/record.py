@@ -6,7 +6,6 @@ point, and read back by ``export`` and ``evaluate``.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from pathlib import Path
@@ -22,7 +21,7 @@ from .elements.tolerances import get_process
 from .errors import UserError
 from .export import export_cam, write_cam_png
 from .flywheel_study import plot_transients
-from .output import write_csv, write_json
+from .output import write_csv, write_json, write_rows_csv
 
 VELOCITY_COLUMNS = ("crank_angle_deg", "engine_torque_Nm", "mechanism_torque_Nm", "omega_stock_rad_s",
                     "omega_balanced_rad_s")
@@ -175,12 +174,7 @@ def write_as_built(out: Path, summary: dict, rows: list, *, plots: bool = True) 
     plots : bool
     """
     out = Path(out)
-    with open(out / "as_built.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(CSV_COLUMNS)
-        for r in rows:
-            w.writerow([" ".join(r[c]) if isinstance(r[c], list) else (f"{r[c]:.10g}" if isinstance(r[c], float)
-                                                                         else r[c]) for c in CSV_COLUMNS])
+    write_rows_csv(out / "as_built.csv", rows, CSV_COLUMNS)
     files = ["as_built.csv"]
     if plots:
         files.append(plot_as_built(out / "as_built.png", summary, rows))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import sys
 from pathlib import Path
 
@@ -10,7 +9,7 @@ import numpy as np
 
 from ..evaluate_designs import COLUMNS, evaluate_designs, mechanism_from_design, parse_speeds, plot_residual_vs_speed
 from ..errors import UserError
-from ..output import check_out, result_dir, write_json
+from ..output import check_out, result_dir, write_json, write_rows_csv
 from ..pipeline import as_built_check
 from ..problem import load_problem
 from ..record import write_as_built
@@ -46,15 +45,6 @@ def default_speeds(problem):
     lo, hi = min(speeds), max(speeds)
     n = int(np.floor((hi - lo) / 100.0 + 1e-9))
     return np.unique(np.concatenate([lo + 100.0 * np.arange(n + 1), [hi]]))
-
-
-def write_rows_csv(path, rows, columns):
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(columns)
-        for r in rows:
-            w.writerow([" ".join(r[c]) if isinstance(r[c], list) else
-                        (f"{r[c]:.10g}" if isinstance(r[c], float) else r[c]) for c in columns])
 
 
 def run(args) -> int:

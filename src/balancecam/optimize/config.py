@@ -15,6 +15,7 @@ from ..engine.config import LoadConfig
 from ..errors import ProblemError
 from ..flywheel import SPEED_FLUCTUATION_CLASSES
 from ..constraints import REGISTRY
+from ..elements.tolerances import DISTRIBUTIONS, PROCESSES
 from ..schema import param, section
 
 #: The registry's constraint names (``design.constraints.backoff``).
@@ -225,8 +226,6 @@ class TargetsConfig:
                                "max_speed_fluctuation or speed_fluctuation_class")
 
 
-#: Cam-cutting processes of ``design.tolerances.process`` (balancecam.elements.tolerances.PROCESSES).
-PROCESS_KEYS = ("laser", "wire-edm", "milled", "ground")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -234,8 +233,8 @@ class TolerancesConfig:
     """How the built mechanism differs from its drawing: the as-built Monte Carlo (balancecam.asbuilt)."""
     draws: int = param(0, unit="-", ge=0, le=100000, doc="Seeded as-built mechanisms that solve checks after the design (each through the full checking simulation and registry); 0 = no as-built check. balancecam solve/evaluate --as-built N overrides it")
     seed: int = param(2028, unit="-", ge=0, doc="Seed of the draws (the same seed gives the same mechanisms)")
-    dimension_distribution: str = param("normal", choices=("normal", "uniform"), doc="Distribution of the banded dimensions (spring, profile band): 'normal' = σ = band/3, truncated at the band (parts outside it are rejected at inspection); 'uniform' over the band")
-    process: str = param("laser", choices=PROCESS_KEYS, doc="How the cam track is cut: its profile band, finish and error spectrum (balancecam.elements.tolerances.PROCESSES: ISO 9013 laser, wire EDM, milled, ground)")
+    dimension_distribution: str = param("normal", choices=DISTRIBUTIONS, doc="Distribution of the banded dimensions (spring, profile band): 'normal' = σ = band/3, truncated at the band (parts outside it are rejected at inspection); 'uniform' over the band")
+    process: str = param("laser", choices=tuple(PROCESSES), doc="How the cam track is cut: its profile band, finish and error spectrum (balancecam.elements.tolerances.PROCESSES: ISO 9013 laser, wire EDM, milled, ground)")
     profile_band_m: float = param(0.0, unit="m", ge=0, doc="Profile tolerance ± of the track (0 = the process's); the error is spread over the cam harmonics by the process's spectrum and goes through the coil's wave equation at every speed")
     spring_grade: int = param(2, unit="-", ge=1, le=3, doc="EN 15800 quality grade of the spring (1 fine, 2 the makers' standard, 3 coarse): the mean coil diameter's tolerance")
     wire_diameter_tolerance_m: float = param(0.05e-3, unit="m", ge=0, doc="Wire diameter ± (assumed 0.05 mm for 7.5-10 mm oil-hardened wire; check the wire standard's tolerance class, EN 10270-2 / EN 10218-2)")
