@@ -106,7 +106,7 @@ class Design:
                 f"{sp.get('active_coils', float('nan')):g} coils, cam R0 {1e3 * cam.get('base_radius_m', float('nan')):.1f}"
                 f" mm)")
 
-    def write(self, folder, *, force: bool | None = None) -> Path:
+    def write(self, folder, *, force: bool | None = None, slim: bool = False) -> Path:
         """Write the design folder ``balancecam solve`` writes (atomically, see :mod:`balancecam.output`).
 
         Parameters
@@ -127,12 +127,13 @@ class Design:
         with result_dir(out, force=force) as tmp:
             if self.status == "optimal":
                 write_design(tmp, self.problem, self.outcome.mechanism, self.outcome.evaluation, self.record,
-                             as_built_rows=self.as_built_rows)
+                             plots=not slim, cut_files=not slim,
+                             as_built_rows=None if slim else self.as_built_rows)
             else:
                 write_json(tmp / "design.json", self.record)
             if self.search is not None:
                 write_discrete_csv(tmp / "discrete.csv", self.search.candidates)
-            write_report(tmp)
+            write_report(tmp, html=not slim)
         return out
 
 
