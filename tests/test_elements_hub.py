@@ -111,3 +111,25 @@ def test_friction_torque_issue22_and_dowels():
     np.testing.assert_allclose(58.0 / (4 * fmin * 0.015), 0.215, rtol=0.01)
     # two 4 mm dowels at 15 mm carrying 83 N m: tau = 83/(2 * 0.015) / (pi 0.004²/4)
     np.testing.assert_allclose(h.dowel_shear_stress(83.0, 2, 0.015, 0.004), 83 / 0.03 / (np.pi * 4e-6), rtol=1e-12)
+
+
+def test_hole_circle_layout_and_conflicts():
+    # ISO 273 medium: M5 -> 5.5 mm; four holes half a pitch (45 deg) from the keyway, on 15 mm
+    hc = h.hole_circle("M5", 4, 0.015)
+    assert hc.diameter_m == pytest.approx(0.0055, rel=1e-12)
+    assert hc.outer_radius_m == pytest.approx(0.01775, rel=1e-12)
+    np.testing.assert_allclose(np.degrees(hc.angles_rad()), [45, 135, 225, 315], atol=1e-12)
+    np.testing.assert_allclose(hc.centres_m()[0], [0.015 / 2**0.5] * 2, rtol=1e-12)
+    assert np.degrees(h.hole_circle("M5", 1, 0.015).angles_rad()[0]) == pytest.approx(180.0, abs=1e-12)
+    # the shipped layout fits beside a 17 mm bore with its 5 x 2.3 mm keyway
+    assert h.hole_circle_conflict(hc, 0.017, 0.005, 0.0023) is None
+    # into the bore: r_c - d_h/2 = 11 - 2.75 = 8.25 < 8.5 mm
+    assert "into the bore" in h.hole_circle_conflict(h.hole_circle("M5", 4, 0.011), 0.017, 0.005, 0.0023)
+    # twelve holes on 15 mm: centres 2 r_c sin(15 deg) = 7.76 mm apart, > 5.5, fit; 18 holes: 5.21 mm, overlap
+    assert h.hole_circle_conflict(h.hole_circle("M5", 12, 0.015), 0.017) is None
+    assert "overlap" in h.hole_circle_conflict(h.hole_circle("M5", 18, 0.015), 0.017)
+    # three holes at 60, 180, 300 deg on 15 mm: the first's centre (7.5, 12.99) mm is 12.99 - 5 = 7.99 mm from a
+    # 10 mm keyway's side, but 12.99 - 11 = 1.99 mm < 2.75 from a 22 mm one (both 8 mm deep beside a 24 mm bore)
+    three = h.hole_circle("M5", 3, 0.015)
+    assert h.hole_circle_conflict(three, 0.024, 0.010, 0.008) is None
+    assert "keyway" in h.hole_circle_conflict(three, 0.024, 0.022, 0.008)

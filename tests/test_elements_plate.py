@@ -134,3 +134,21 @@ def test_polar_numpy_vs_casadi():
 def test_unbalance_force():
     # F = m e omega^2: 1e-4 kg m at 100 rad/s -> 1 N
     np.testing.assert_allclose(pl.unbalance_force(1e-4, 100.0), 1.0, rtol=1e-12)
+
+
+def test_screw_holes_closed_form_and_one_hole_unbalance():
+    # a disc of radius a with n holes of diameter d on a circle r_c (closed forms: A = pi a^2 - n pi d^2/4,
+    # J_O = pi a^4/2 - n (pi d^2/4)(d^2/8 + r_c^2) by the parallel-axis theorem); the inscribed 4096-gon
+    # misses the disc's area by about (2 pi/N)^2/6 = 4e-7, hence rtol 2e-6 as above
+    a, d, rc, n = 0.05, 0.0055, 0.015, 4
+    ang = [math.pi / n + 2 * math.pi * k / n for k in range(n)]
+    holes = [(rc * math.cos(t), rc * math.sin(t), d) for t in ang]
+    r = pl.plate_properties(*circle(a), T, RHO, holes_m=holes)
+    ah = math.pi * d * d / 4
+    np.testing.assert_allclose(r["mass_kg"], RHO * T * (math.pi * a * a - n * ah), rtol=2e-6)
+    np.testing.assert_allclose(r["inertia_kg_m2"], RHO * T * (0.5 * math.pi * a**4 - n * ah * (d * d / 8 + rc * rc)),
+                               rtol=2e-6)
+    assert r["centroid_offset_m"] < 1e-12  # equally spaced: no unbalance
+    # one hole: the centroid moves away from it by A_h r_c / (A - A_h) (composite areas)
+    one = pl.plate_properties(*circle(a), T, RHO, holes_m=[(rc, 0.0, d)])
+    np.testing.assert_allclose(one["centroid_x_m"], -ah * rc / (math.pi * a * a - ah), rtol=2e-6)

@@ -43,12 +43,12 @@ def design_lift_table():
     return a, res.lift_law(np.radians(a))[0]
 
 
-def write_design(folder, offset=0.0, with_spring=True):
+def write_design(folder, offset=0.0, with_spring=True, holes=None):
     folder.mkdir()
     a, s = design_lift_table()
     design = {"cam": {"gear_ratio": GEAR, "base_radius_m": R0, "roller_radius_m": RR, "offset_m": offset,
                       "bore_diameter_m": 0.017, "keyway_width_m": 0.005, "keyway_depth_m": 0.0023,
-                      "plate_thickness_m": 0.012, "plate_material": "42crmo4_qt"}}
+                      "plate_thickness_m": 0.012, "plate_material": "42crmo4_qt", **(holes or {})}}
     if with_spring:
         design["spring"] = SPRING
     (folder / "design.json").write_text(json.dumps(design))
@@ -267,6 +267,46 @@ def test_step_solid_has_the_plate_volume(exported):
     ref = plate_properties(x * 1e-3, y * 1e-3, 0.012, 1.0, 0.017, 0.005, 0.0023)["mass_kg"] * 1e9
     np.testing.assert_allclose(ref, 12.0 * area, rtol=1e-6)
     print(f"STEP volume {solid.volume:.2f} mm3, plate {12 * area:.2f} mm3 ({solid.volume / (12 * area) - 1:+.2e})")
+
+
+HOLES = {"hub_screws": 4, "hub_screw_thread": "M5", "hub_screw_circle_radius_m": 0.015,
+         "hub_hole_diameter_m": 0.0055}
+
+
+def test_hub_screw_holes_in_every_cut_file(tmp_path):
+    """The four M5 clearance holes (5.5 mm, ISO 273 medium) the hub web check counts are in the DXF, the SVG
+    and the STEP solid, at 45, 135, 225, 315 deg on the 15 mm circle (half a pitch from the keyway)."""
+    import build123d  # heavy (OCCT), this test needs it
+
+    designed = write_design(tmp_path / "design", holes=HOLES)
+    assert main(["export", str(tmp_path / "design"), "--out", str(tmp_path / "out")]) == 0
+    want = [(15 * math.cos(math.radians(a)), 15 * math.sin(math.radians(a))) for a in (45, 135, 225, 315)]
+    doc = ezdxf.readfile(tmp_path / "out" / "cam.dxf")
+    circles = [e for e in doc.modelspace().query("CIRCLE") if e.dxf.layer == "CUT"]
+    got = sorted((round(e.dxf.center.x, 9), round(e.dxf.center.y, 9), e.dxf.radius) for e in circles)
+    np.testing.assert_allclose(got, sorted((x, y, 2.75) for x, y in want), atol=1e-9)
+    root = ET.parse(tmp_path / "out" / "cam.svg").getroot()
+    svg = sorted((float(e.get("cx")), -float(e.get("cy")), float(e.get("r"))) for e in root.iter()
+                 if e.tag.endswith("circle") and e.get("id", "").startswith("hole"))
+    np.testing.assert_allclose(svg, sorted((x, y, 2.75) for x, y in want), atol=1e-9)
+    solid = build123d.import_step(str(tmp_path / "out" / "cam.step")).solids()[0]
+    bottom = [f for f in solid.faces() if abs(f.center().Z) < 1e-9][0]
+    assert len(bottom.inner_wires()) == 5  # the bore with its keyway, four holes
+    # volume: the shoelace area of the surface minus bore, keyway and 4 pi 2.75^2 (closed form), times 12 mm
+    phi = np.linspace(0, 2 * np.pi, 40000, endpoint=False)
+    x, y = cam.cam_surface(phi, designed(phi), designed(phi, 1), R0, RR, 0.0)
+    x, y = x * 1e3, y * 1e3
+    area = (0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) - math.pi * 8.5 ** 2
+            - keyway_area_outside_bore(8.5, 5.0, 2.3) - 4 * math.pi * 2.75 ** 2)
+    np.testing.assert_allclose(solid.volume, 12.0 * area, rtol=0.005)  # the issue's 0.5 %
+
+
+def test_holes_that_cut_the_bore_are_refused(tmp_path, capsys):
+    write_design(tmp_path / "design", holes={**HOLES, "hub_screw_circle_radius_m": 0.011})
+    assert main(["export", str(tmp_path / "design"), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "hub_screw_circle_radius_m" in err[0] and "into the bore" in err[0]
+    assert not (tmp_path / "out").exists()
 
 
 def test_profile_csv_points_on_outline(exported):

@@ -34,6 +34,8 @@ def test_key_reference_is_current():
     (lambda d: d["design"]["constraints"].update(fatigue_criterion="soderberg"), "design.constraints.fatigue_criterion"),
     (lambda d: d["design"]["constraints"].update(max_pressure_angle_deg="30"), "design.constraints.max_pressure_angle_deg"),
     (lambda d: d.update(extra=1), "extra"),
+    # M5 clearance holes (5.5 mm) on an 11 mm circle reach in to 8.25 mm, into the 17 mm bore
+    (lambda d: d["mechanism"]["cam"].update(hub_screw_circle_radius_m=0.011), "mechanism.cam.hub_screw_circle_radius_m"),
 ])
 def test_bad_values_name_their_key(edit, path):
     data = _optimal()

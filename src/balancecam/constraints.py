@@ -175,7 +175,18 @@ class Hardware:
     guide_heat_conductance_W_K: float = 0.0
     ambient_temperature_C: float = 40.0
     hub_joint_capacity_Nm: float = 0.0
-    hub_hole_radius_m: float = 0.0
+    hub_holes: object = None
+
+    @property
+    def hub_hole_radius_m(self) -> float:
+        """How far out the hub screws' clearance holes cut, r_c + d_h/2 (0 without screws) [m]."""
+        return self.hub_holes.outer_radius_m if self.hub_holes is not None else 0.0
+
+    def hub_hole_cuts_m(self, keyway_angle_rad: float = 0.0) -> list:
+        """The clearance holes as (x, y, d_h) in the cam frame [m] (:func:`balancecam.elements.plate.plate_properties`)."""
+        if self.hub_holes is None:
+            return []
+        return [(x, y, self.hub_holes.diameter_m) for x, y in self.hub_holes.centres_m(keyway_angle_rad)]
 
     @property
     def hub_radius_m(self) -> float:
@@ -291,8 +302,8 @@ def hardware_from_config(mech_cfg, gear_ratio: float, *, plate_thickness_m: floa
         crank_side_inertia_kg_m2=mech_cfg.inertia.crank_side_kg_m2, cam_side_inertia_kg_m2=mech_cfg.inertia.cam_side_kg_m2,
         guide_heat_conductance_W_K=f.guide_heat_conductance_W_K, ambient_temperature_C=f.ambient_temperature_C,
         hub_joint_capacity_Nm=_hub_joint_capacity(c),
-        hub_hole_radius_m=(c.hub_screw_circle_radius_m + 0.5 * hub.get_thread(c.hub_screw_thread).clearance_hole_m
-                           if c.hub_screws else 0.0),
+        hub_holes=(hub.hole_circle(c.hub_screw_thread, c.hub_screws, c.hub_screw_circle_radius_m)
+                   if c.hub_screws else None),
         **_camshaft(mech_cfg.camshaft, c.bore_diameter_m))
 
 

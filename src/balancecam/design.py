@@ -217,13 +217,15 @@ def top_harmonic(mech: Mechanism, harmonics: np.ndarray) -> int:
 
 
 def plate_of(mech: Mechanism, n_samples: int = 2048) -> dict:
-    """Mass, inertia about the bore, unbalance of the cut plate, from its outline (bore and keyway removed)."""
+    """Mass, inertia about the bore, unbalance of the cut plate, from its outline (bore, keyway and the hub
+    screws' holes removed)."""
     hw = mech.hardware
     phi = 2 * math.pi * np.arange(n_samples) / n_samples
     s, s1 = (np.asarray(v, dtype=float) for v in mech.lift(phi)[:2])
     x, y = cam_geo.cam_surface(phi, s, s1, mech.base_radius_m, mech.roller_radius_m, mech.offset_m)
     return plate_el.plate_properties(x, y, hw.plate_thickness_m, hw.cam_material.density_kg_m3,
-                                     hw.bore_diameter_m, hw.keyway_width_m, hw.keyway_depth_m)
+                                     hw.bore_diameter_m, hw.keyway_width_m, hw.keyway_depth_m,
+                                     holes_m=hw.hub_hole_cuts_m())
 
 
 def crank_added_inertia(mech: Mechanism, plate: dict | None = None) -> float:

@@ -346,6 +346,23 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
         kx = (drawing.bore_radius_mm + kd) * math.cos(key_angle + 0.25 * kw / drawing.bore_radius_mm)
         ky = (drawing.bore_radius_mm + kd) * math.sin(key_angle + 0.25 * kw / drawing.bore_radius_mm)
         leader((kx, ky), f"keyway {kw:g} JS9\n× {bore_d + kd:.2f} +0.1", free_angle(math.degrees(key_angle) - 40.0))
+    # the hub screws' clearance holes: circles with centre marks on a chain-line bolt circle, one callout
+    if drawing.holes_mm:
+        rc = math.hypot(*drawing.holes_mm[0][:2])
+        t = np.linspace(0.0, 2.0 * math.pi, 181)
+        ax.plot(cx + k * rc * np.cos(t), cy + k * rc * np.sin(t), color="k", lw=thin, ls=(0, (12, 3, 2, 3)))
+        for x, y, d in drawing.holes_mm:
+            ax.plot(cx + k * (x + 0.5 * d * np.cos(t)), cy + k * (y + 0.5 * d * np.sin(t)), color="k", lw=thick)
+            for ux, uy in ((1.0, 0.0), (0.0, 1.0)):
+                ax.plot([cx + k * (x - 0.7 * d * ux), cx + k * (x + 0.7 * d * ux)],
+                        [cy + k * (y - 0.7 * d * uy), cy + k * (y + 0.7 * d * uy)], color="k", lw=thin)
+        x, y, d = drawing.holes_mm[0]
+        n = len(drawing.holes_mm)
+        first = math.degrees(math.atan2(y, x)) - math.degrees(key_angle)
+        thread = drawing.info.get("hub_screw_thread") or "screw"
+        leader((x + 0.5 * d * math.cos(math.atan2(y, x)), y + 0.5 * d * math.sin(math.atan2(y, x))),
+               f"{n}× Ø{d:g} THRU ({thread})\nEQ SP, PCD Ø{2.0 * rc:g}\n{first:g}° from keyway",
+               free_angle(math.degrees(math.atan2(y, x))))
     # 0° mark and rotation arrow
     mx, my = P(r_out + 1.0 / k, 0.0)
     ax.text(mx + 0.5, my + 0.8, "0°", fontsize=fs(3.5), ha="left", va="bottom", fontweight="bold")
@@ -363,7 +380,9 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
     sx0 = cx + r_out * k + _RIGHT
     if t_mm is not None:
         ax.add_patch(Rectangle((sx0, cy + ys.min()), t_mm * k, ys.max() - ys.min(), fill=False, lw=thick))
-        for yy in (-drawing.bore_radius_mm, drawing.bore_radius_mm):
+        hidden = [-drawing.bore_radius_mm, drawing.bore_radius_mm]
+        hidden += [y + sgn * 0.5 * d for _, y, d in drawing.holes_mm for sgn in (-1.0, 1.0)]
+        for yy in sorted(set(round(v, 6) for v in hidden)):
             ax.plot([sx0, sx0 + t_mm * k], [cy + k * yy] * 2, color="k", lw=thin, ls=(0, (3, 1.5)))
         ax.plot([sx0 - 4.0, sx0 + t_mm * k + 4.0], [cy, cy], color="k", lw=thin, ls=(0, (12, 3, 2, 3)))
         dy = cy + ys.max() + 6.0
@@ -466,6 +485,10 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
     return {"files": files, "sheet": sheet, "scale": scale,
             "dimensions_mm": {"max_radius": rmax[0], "min_radius": rmin[0], "bore": bore_d,
                               "keyway_width": kw, "keyway_depth": kd, "thickness": t_mm,
+                              "hub_holes": len(drawing.holes_mm),
+                              "hub_hole_diameter": drawing.holes_mm[0][2] if drawing.holes_mm else None,
+                              "hub_hole_circle_diameter": (2.0 * math.hypot(*drawing.holes_mm[0][:2])
+                                                           if drawing.holes_mm else None),
                               "min_convex_curvature_radius": None if feat["convex"] is None else feat["convex"][0],
                               "min_concave_curvature_radius": None if feat["concave"] is None else feat["concave"][0]},
             "profile_tolerance_mm": profile_tolerance_mm, "general_tolerance": GENERAL_TOLERANCE,

@@ -46,6 +46,7 @@ from . import cam, spring as sp
 from ._plotting import pyplot
 from .cam.biarc import ArcSpline
 from .drawing import PROFILE_TOLERANCE_MM, write_workshop_drawing
+from .elements import hub as hub_el
 from .errors import UserError
 from .export_check import (CHECK_SPEED_RPM, SVG_DECIMALS, arcs_to_mm, spline_to_bezier, verify_csv, verify_dxf,
                            verify_svg)
@@ -254,6 +255,8 @@ class CamDrawing:
     profile : Outline
         The cam outline as cut: arcs or a spline [m]
         (:class:`balancecam.export_outline.Outline`).
+    holes_mm : list of (x, y, diameter)
+        The hub screws' clearance holes, through [mm] (empty without screws).
     check : dict
         What the read-back check rolls against: the design's ``lift``,
         ``base_radius``, ``roller_radius``, ``offset`` [m], ``gear_ratio``,
@@ -270,6 +273,7 @@ class CamDrawing:
     info: dict
     profile: Outline
     check: dict
+    holes_mm: list = dataclasses.field(default_factory=list)
 
 
 def _hub_contour(bore_radius, keyway_width, keyway_depth, angle):
@@ -287,8 +291,9 @@ def _hub_contour(bore_radius, keyway_width, keyway_depth, angle):
 def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
                 bore_diameter=DEFAULT_BORE_DIAMETER_M, keyway_width=None, keyway_depth=None,
                 keyway_angle_deg=0.0, tolerance=1e-5, title="balancecam cam", *, outline="arcs",
-                profile_tolerance=None, speed_rpm=CHECK_SPEED_RPM, accel_band=ACCEL_BAND):
-    """Build the cam plate drawing: outline (arcs or a spline), bore with keyway, alignment marks, labels.
+                profile_tolerance=None, speed_rpm=CHECK_SPEED_RPM, accel_band=ACCEL_BAND, holes=None):
+    """Build the cam plate drawing: outline (arcs or a spline), bore with keyway, screw holes, alignment marks,
+    labels.
 
     Parameters
     ----------
@@ -327,6 +332,9 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     accel_band : float, default 0.10
         The read-back check's band on the follower acceleration, a fraction
         of the design's peak.
+    holes : balancecam.elements.hub.HoleCircle, optional
+        The plate-to-hub screws' clearance holes, equally spaced, the first
+        half a pitch from the keyway (none by default).
 
     Returns
     -------
@@ -345,6 +353,11 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     if keyway_width < 0 or keyway_depth < 0 or keyway_width >= bore_diameter:
         raise UserError(f"keyway: width {keyway_width} m and depth {keyway_depth} m must be >= 0 "
                         f"and the width below the bore diameter {bore_diameter} m")
+    if holes is not None:
+        why = hub_el.hole_circle_conflict(holes, bore_diameter, keyway_width, keyway_depth,
+                                          math.radians(keyway_angle_deg))
+        if why:
+            raise UserError(f"hub_screw_circle_radius_m: {why}")
     fit_tol = min(tolerance, 0.1 * profile_tolerance)
     prof, chk = cam_outline(lift, base_radius, roller_radius, offset, fit_tol, outline, accel_band, gear_ratio)
     dev = prof.deviation_m
@@ -353,11 +366,14 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     xy = prof.sample(4096)
     rb = 0.5 * bore_diameter
     plain = keyway_width == 0 or keyway_depth == 0
-    hub_r = rb if plain else rb + keyway_depth
+    hub_r = max(rb if plain else rb + keyway_depth, holes.outer_radius_m if holes is not None else 0.0)
+    if hub_r >= chk["base_circle_radius_m"]:
+        raise UserError(f"the hub's cut reaches {hub_r * 1e3:.2f} mm, beyond the cam's smallest radius "
+                        f"{chk['base_circle_radius_m'] * 1e3:.2f} mm")
     r_out = chk["base_circle_radius_m"] - 1.5e-3
     r_in = max(hub_r + 1.5e-3, r_out - 10e-3)
     if r_out - r_in < 1e-3:
-        raise UserError(f"bore {bore_diameter * 1e3:g} mm with keyway leaves less than 4 mm of material "
+        raise UserError(f"bore {bore_diameter * 1e3:g} mm with keyway and holes leaves less than 4 mm of material "
                         f"inside the cam's smallest radius {chk['base_circle_radius_m'] * 1e3:.2f} mm")
     mm = 1e3
     marks, labels = [], []
@@ -389,6 +405,10 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
         "keyway_width_mm": keyway_width * mm,
         "keyway_depth_mm": keyway_depth * mm,
         "keyway_angle_deg": keyway_angle_deg,
+        "hub_holes": holes.count if holes is not None else 0,
+        "hub_hole_diameter_mm": holes.diameter_m * mm if holes is not None else 0.0,
+        "hub_hole_circle_radius_mm": holes.circle_radius_m * mm if holes is not None else 0.0,
+        "hub_screw_thread": holes.thread if holes is not None else "",
         "base_circle_radius_mm": chk["base_circle_radius_m"] * mm,
         "base_circle_at_crank_deg": chk["base_circle_at_crank_deg"],
         "outer_radius_mm": chk["outer_radius_m"] * mm,
@@ -396,9 +416,11 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     }
     check = {"lift": lift, "base_radius": base_radius, "roller_radius": roller_radius, "offset": offset,
              "gear_ratio": gear_ratio, "band": accel_band, "speed_rpm": speed_rpm}
+    holes_mm = [] if holes is None else [(x * mm, y * mm, holes.diameter_m * mm)
+                                         for x, y in holes.centres_m(math.radians(keyway_angle_deg))]
     return CamDrawing(outline_mm=xy * mm, hub_mm=hub, bore_radius_mm=rb * mm, marks_mm=marks,
                       labels=labels, deviation_mm=dev * mm, tolerance_mm=fit_tol * mm, info=info, profile=prof,
-                      check=check)
+                      check=check, holes_mm=holes_mm)
 
 
 def _dxf_arcs(arcs_mm):
@@ -431,7 +453,7 @@ def write_dxf(drawing, path):
 
     Layers: ``CUT`` (the cam outline as ARC entities, or one SPLINE for a
     spline outline; the bore as a CIRCLE or one closed LWPOLYLINE with the
-    keyway), ``MARK`` (engraving lines), ``TEXT`` (labels, not to be cut).
+    keyway; each screw hole a CIRCLE), ``MARK`` (engraving lines), ``TEXT`` (labels, not to be cut).
     Raises ``RuntimeError`` if ezdxf's audit finds errors.
     """
     import ezdxf  # lazy: heavy, only the DXF export needs it
@@ -459,6 +481,8 @@ def write_dxf(drawing, path):
         msp.add_lwpolyline(drawing.hub_mm, format="xyb", close=True, dxfattribs=cut)
     else:
         msp.add_circle((0.0, 0.0), drawing.bore_radius_mm, dxfattribs=cut)
+    for x, y, d in drawing.holes_mm:
+        msp.add_circle((x, y), 0.5 * d, dxfattribs=cut)
     for x1, y1, x2, y2 in drawing.marks_mm:
         msp.add_line((x1, y1), (x2, y2), dxfattribs={"layer": "MARK"})
     for text, x, y, height, rot in drawing.labels:
@@ -500,7 +524,7 @@ def write_svg(drawing, path):
 
     The cam outline is the path ``id="profile"`` (arcs, or cubic Béziers for a
     spline outline) with coordinates to :data:`balancecam.export_check.SVG_DECIMALS`
-    decimals of a millimetre; the bore is ``id="bore"``.
+    decimals of a millimetre; the bore is ``id="bore"``, the screw holes ``id="hole1"``, ....
     """
     pts = [drawing.outline_mm]
     pts += [np.array([[x1, y1], [x2, y2]]) for x1, y1, x2, y2 in drawing.marks_mm]
@@ -540,6 +564,8 @@ def write_svg(drawing, path):
         out.append(f'<path id="bore" d="{" ".join(parts)} Z"/>')
     else:
         out.append(f'<circle id="bore" cx="0" cy="0" r="{fine(drawing.bore_radius_mm)}"/>')
+    for i, (x, y, d) in enumerate(drawing.holes_mm):
+        out.append(f'<circle id="hole{i + 1}" cx="{fine(x)}" cy="{fine(-y)}" r="{fine(0.5 * d)}"/>')
     out.append("</g>")
     out.append('<g id="MARK" fill="none" stroke="#0000ff" stroke-width="0.1">')
     for x1, y1, x2, y2 in drawing.marks_mm:
@@ -801,7 +827,7 @@ def check_manufacture(manufacture):
 def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0, spring=None,
                formats=FORMATS, bore_diameter=DEFAULT_BORE_DIAMETER_M, keyway_width=None, keyway_depth=None,
                tolerance=1e-5, csv_step_deg=1.0, title="balancecam cam", plate=None, source=None, *,
-               outline="arcs", manufacture=None, speed_rpm=CHECK_SPEED_RPM):
+               outline="arcs", manufacture=None, speed_rpm=CHECK_SPEED_RPM, holes=None):
     """Write ``cam.dxf``, ``cam.svg``, ``cam.step``, ``cam.pdf``, ``profile.csv``, ``spring.txt`` into an existing folder.
 
     Parameters
@@ -844,6 +870,8 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
         tolerance also sets the outline's fit (a tenth of it).
     speed_rpm : float, default 3600
         Crank speed at which the read-back check reports accelerations [rpm].
+    holes : balancecam.elements.hub.HoleCircle, optional
+        The plate-to-hub screws' clearance holes (see :func:`cam_drawing`).
 
     Returns
     -------
@@ -877,7 +905,7 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
     if any(f in formats for f in ("dxf", "svg", "step", "pdf")):
         drw = cam_drawing(lift, base_radius, roller_radius, offset, gear_ratio, bore_diameter, keyway_width,
                           keyway_depth, tolerance=tolerance, title=title, outline=outline,
-                          profile_tolerance=man["profile_tolerance_m"], speed_rpm=speed_rpm)
+                          profile_tolerance=man["profile_tolerance_m"], speed_rpm=speed_rpm, holes=holes)
         info = dict(drw.info)
         if not (np.all(np.isfinite(drw.outline_mm)) and math.isfinite(drw.bore_radius_mm)
                 and all(math.isfinite(v) for vertex in drw.hub_mm for v in vertex)):

@@ -247,8 +247,26 @@ def verify_dxf(path, drawing):
     if len(polys) != (1 if drawing.hub_mm else 0):
         raise ExportCheckError(f"{name}: {len(polys)} polylines on the cut layer; the cam outline must be arcs or a "
                                "spline (only the bore with its keyway is a polyline)")
+    _same_holes(name, [(float(e.dxf.center[0]), float(e.dxf.center[1]), 2.0 * float(e.dxf.radius))
+                       for e in doc.modelspace().query("CIRCLE") if e.dxf.layer == "CUT"
+                       and (drawing.hub_mm or math.hypot(e.dxf.center[0], e.dxf.center[1]) > 1e-9)], drawing)
     _same_curve(name, kind, outline, drawing)
     return roll_check_drawing(name, kind, outline, drawing)
+
+
+HOLE_TOL_MM = 1e-6
+"""How far a read-back hole's centre or diameter may sit from the drawn one [mm] (the files carry
+SVG_DECIMALS decimals, the DXF doubles)."""
+
+
+def _same_holes(name, got, drawing):
+    """The cut file's screw holes (x, y, d) [mm] are the drawing's, each within :data:`HOLE_TOL_MM`."""
+    want = drawing.holes_mm
+    if len(got) != len(want):
+        raise ExportCheckError(f"{name}: {len(got)} screw holes on the cut layer, drawn {len(want)}")
+    for x, y, d in want:
+        if not any(math.hypot(x - gx, y - gy) <= HOLE_TOL_MM and abs(d - gd) <= 2 * HOLE_TOL_MM for gx, gy, gd in got):
+            raise ExportCheckError(f"{name}: no hole of {d:.3f} mm at ({x:.3f}, {y:.3f}) mm as drawn")
 
 
 def _same_curve(name, kind, outline, drawing):
@@ -381,6 +399,12 @@ def verify_svg(path, drawing=None):
                 raise ExportCheckError(f"{name}: attribute {key} holds {value[:40]!r}")
     if drawing is None:
         return None
+    try:
+        holes = [(float(e.get("cx")), -float(e.get("cy")), 2.0 * float(e.get("r"))) for e in root.iter()
+                 if e.tag.endswith("circle") and (e.get("id") or "").startswith("hole")]
+    except (TypeError, ValueError) as exc:
+        raise ExportCheckError(f"{name}: a hole circle does not parse ({exc})") from None
+    _same_holes(name, holes, drawing)
     prof = [p for p in paths if p.get("id") == "profile"]
     if len(prof) != 1:
         raise ExportCheckError(f"{name}: no single path with id 'profile'")

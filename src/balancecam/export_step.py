@@ -1,4 +1,4 @@
-"""``cam.step``: the cam plate as a solid (outline, bore, keyway, thickness) for an assembly, via build123d.
+"""``cam.step``: the cam plate as a solid (outline, bore, keyway, screw holes, thickness) for an assembly, via build123d.
 
 Why build123d: a STEP solid needs a boundary-representation kernel, and the
 maintained open one is OpenCASCADE (OCCT). build123d (PyPI ``build123d``, on
@@ -87,7 +87,7 @@ def write_step(drawing, path, thickness_m, part="balancecam cam plate"):
     Parameters
     ----------
     drawing : balancecam.export.CamDrawing
-        Outline (arcs or spline), bore and keyway.
+        Outline (arcs or spline), bore and keyway, screw holes.
     path : path
         ``cam.step``.
     thickness_m : float
@@ -106,8 +106,10 @@ def write_step(drawing, path, thickness_m, part="balancecam cam plate"):
     if not (math.isfinite(t_mm) and t_mm > 0):
         raise UserError(f"plate_thickness_m: {thickness_m!r} must be a number > 0 for cam.step")
     outer = b.Wire(_profile_edges(b, drawing))
-    inner = b.Wire(_hub_edges(b, drawing))
-    face = b.Face(outer, [inner])
+    inner = [b.Wire(_hub_edges(b, drawing))]
+    inner += [b.Wire([b.Edge.make_circle(0.5 * d, plane=b.Plane.XY.move(b.Location((x, y, 0.0))))])
+              for x, y, d in drawing.holes_mm]
+    face = b.Face(outer, inner)
     solid = b.extrude(face, amount=t_mm, clean=False)
     solid.label = part
     if not solid.is_valid:
@@ -179,11 +181,12 @@ def read_step(path, n_samples=36000):
     if len(bottom) != 1:
         raise ExportCheckError(f"{name}: no single face at z = 0")
     wire = bottom[0].outer_wire()
+    holes = len(bottom[0].inner_wires())
     edges = wire.edges()
     types = sorted({e.geom_type.name for e in edges})
     volume = _volume(solid)
     if types == ["BSPLINE"] and len(edges) == 1:
-        return {"volume_mm3": volume, "solids": 1, "kind": "samples", "edge_types": types,
+        return {"volume_mm3": volume, "solids": 1, "kind": "samples", "edge_types": types, "inner_wires": holes,
                 "outline": _bspline_samples(edges[0], n_samples)}
     if not set(types) <= {"CIRCLE", "LINE"}:
         raise ExportCheckError(f"{name}: the outline holds {', '.join(types)} edges, not arcs or one spline")
@@ -199,18 +202,20 @@ def read_step(path, n_samples=36000):
         chain = chain_arcs(np.array(s), np.array(m), np.array(e), max(JOIN_TOL_MM, 1e-5))
     except ValueError as exc:
         raise ExportCheckError(f"{name}: {exc}") from None
-    return {"volume_mm3": volume, "solids": 1, "kind": "arcs", "edge_types": types,
+    return {"volume_mm3": volume, "solids": 1, "kind": "arcs", "edge_types": types, "inner_wires": holes,
             "outline": chain, "edges": len(edges)}
 
 
 def plate_volume_m3(lift, base_radius, roller_radius, offset, thickness_m, bore_diameter_m, keyway_width_m,
-                    keyway_depth_m, n=20000):
+                    keyway_depth_m, n=20000, holes_m=()):
     """Volume of the plate as designed [m³]: :func:`balancecam.elements.plate.plate_properties` of the surface
-    sampled at ``n`` cam angles (density 1, so the mass is the volume)."""
+    sampled at ``n`` cam angles, less the screw holes ``holes_m`` (x, y, d) [m] (density 1, so the mass is
+    the volume)."""
     phi = 2.0 * math.pi * np.arange(n) / n
     s, s1 = lift(phi)[:2]
     x, y = cam.cam_surface(phi, s, s1, base_radius, roller_radius, offset)
-    return plate_properties(x, y, thickness_m, 1.0, bore_diameter_m, keyway_width_m, keyway_depth_m)["mass_kg"]
+    return plate_properties(x, y, thickness_m, 1.0, bore_diameter_m, keyway_width_m, keyway_depth_m,
+                            holes_m=holes_m)["mass_kg"]
 
 
 def verify_step(path, drawing, thickness_m):
@@ -222,7 +227,11 @@ def verify_step(path, drawing, thickness_m):
     info = drawing.info
     want = plate_volume_m3(c["lift"], c["base_radius"], c["roller_radius"], c["offset"], thickness_m,
                            info["bore_diameter_mm"] * 1e-3, info["keyway_width_mm"] * 1e-3,
-                           info["keyway_depth_mm"] * 1e-3) * 1e9
+                           info["keyway_depth_mm"] * 1e-3,
+                           holes_m=[(x * 1e-3, y * 1e-3, d * 1e-3) for x, y, d in drawing.holes_mm]) * 1e9
+    if got["inner_wires"] != 1 + len(drawing.holes_mm):
+        raise ExportCheckError(f"{name}: the plate's face has {got['inner_wires']} inner wires, drawn the bore and "
+                               f"{len(drawing.holes_mm)} holes")
     rel = got["volume_mm3"] / want - 1.0
     if abs(rel) > VOLUME_RTOL:
         raise ExportCheckError(f"{name}: the solid's volume {got['volume_mm3']:.1f} mm³ differs from the plate's "

@@ -14,7 +14,7 @@ from .elements.shaft import get_notch_factor
 from .elements.contact import CONTACT_LIFE_CURVES, get_cam_material
 from .elements.gears import get_gear_material
 from .elements.guides import get_bushing_material
-from .elements.hub import METRIC_THREADS, PROPERTY_CLASSES, TIGHTENING_FACTORS
+from .elements.hub import METRIC_THREADS, PROPERTY_CLASSES, TIGHTENING_FACTORS, hole_circle, hole_circle_conflict
 from .elements.rattle import GEAR_LUBRICATION
 from .elements.rod import get_rod_material
 from .spring import END_SUPPORTS
@@ -61,6 +61,11 @@ class CamConfig:
             raise ProblemError(f"{path}.offset_m", f"must be smaller than base_radius_m ({self.base_radius_m:g} m), got {self.offset_m:g}")
         if self.roller_radius_m >= self.base_radius_m:
             raise ProblemError(f"{path}.roller_radius_m", f"must be smaller than base_radius_m ({self.base_radius_m:g} m)")
+        if self.hub_screws:
+            why = hole_circle_conflict(hole_circle(self.hub_screw_thread, self.hub_screws, self.hub_screw_circle_radius_m),
+                                       self.bore_diameter_m, self.keyway_width_m, self.keyway_depth_m)
+            if why:
+                raise ProblemError(f"{path}.hub_screw_circle_radius_m", why)
 
 
 @dataclasses.dataclass(frozen=True)

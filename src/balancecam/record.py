@@ -77,7 +77,7 @@ def design_record(problem, mech, ev, *, status, kind, solver=None, lower_bound=N
         "spring": ev.spring,
         "cam": {**ev.cam, "bore_diameter_m": problem.mechanism.cam.bore_diameter_m,
                 "keyway_width_m": problem.mechanism.cam.keyway_width_m,
-                "keyway_depth_m": problem.mechanism.cam.keyway_depth_m},
+                "keyway_depth_m": problem.mechanism.cam.keyway_depth_m, **hub_holes_record(mech.hardware.hub_holes)},
         "engine": {"speed_rpm": eng.speed_rpm, "inertia_kg_m2": ev.metrics.get("engine_inertia_kg_m2"),
                    "torque_source": eng.source, "cycle": eng.cycle,
                    "torque_csv": getattr(eng, "torque_csv", None) if eng.source == "csv" else None},
@@ -90,6 +90,15 @@ def design_record(problem, mech, ev, *, status, kind, solver=None, lower_bound=N
     if extra:
         record.update(extra)
     return record
+
+
+def hub_holes_record(holes) -> dict:
+    """The hub screws' clearance holes for ``design.json["cam"]`` (empty without screws); ``balancecam export``
+    draws them again from these keys."""
+    if holes is None:
+        return {}
+    return {"hub_screws": holes.count, "hub_screw_thread": holes.thread,
+            "hub_screw_circle_radius_m": holes.circle_radius_m, "hub_hole_diameter_m": holes.diameter_m}
 
 
 def phase_record(cycle, mech) -> dict:
@@ -128,7 +137,7 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
                          keyway_width=cfg.keyway_width_m or None, keyway_depth=cfg.keyway_depth_m or None,
                          title=f"balancecam {problem.name}", plate=record.get("cam"),
                          source=str(problem.path) if problem.path else problem.name,
-                         manufacture=cam_manufacture(problem))
+                         manufacture=cam_manufacture(problem), holes=mech.hardware.hub_holes)
         files += res["files"]
         record["export"] = {"files": res["files"], **{k: v for k, v in res.get("info", {}).items()
                                                        if isinstance(v, (int, float, str, bool))}}

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from .. import export
+from ..elements.hub import HoleCircle
 from ..errors import UserError
 from ..output import check_out, read_csv, result_dir
 from ..record import read_design_json
@@ -16,7 +17,7 @@ HELP = ("write cam.dxf, cam.svg, the plate solid cam.step, the workshop drawing 
 DESCRIPTION = """\
 Read DESIGN_DIR/design.json (sections "cam": gear_ratio, base_radius_m,
 roller_radius_m and optionally offset_m, bore_diameter_m, keyway_width_m,
-keyway_depth_m; "spring": see balancecam.export.spring_order_text) and
+keyway_depth_m, hub_screws with hub_screw_circle_radius_m and hub_hole_diameter_m; "spring": see balancecam.export.spring_order_text) and
 DESIGN_DIR/profile.csv (columns cam_angle_deg or crank_angle_deg, and lift_m),
 and write the chosen files into --out (default DESIGN_DIR/export). The DXF/SVG/STEP
 outline (tangent-continuous arcs, or one cubic spline with --outline spline) is
@@ -93,6 +94,12 @@ def load_design(design_dir):
         "keyway_width": _number(c, "keyway_width_m", "cam", positive=False) if "keyway_width_m" in c else None,
         "keyway_depth": _number(c, "keyway_depth_m", "cam", positive=False) if "keyway_depth_m" in c else None,
     }
+    if c.get("hub_screws"):
+        n = c["hub_screws"]
+        if not (isinstance(n, int) and not isinstance(n, bool) and n > 0):
+            raise UserError(f"cam.hub_screws: {n!r} must be a whole number > 0")
+        args["holes"] = HoleCircle(n, _number(c, "hub_screw_circle_radius_m", "cam"),
+                                   _number(c, "hub_hole_diameter_m", "cam"), str(c.get("hub_screw_thread", "")))
     if abs(args["offset"]) >= args["base_radius"]:
         raise UserError(f"cam.offset_m: |{args['offset']}| must be below base_radius_m {args['base_radius']}")
     pc = d / "profile.csv"

@@ -28,7 +28,7 @@ MM = 1e-3
 __all__ = ["ParallelKey", "get_thread", "CLEARANCE_HOLES_MM", "DIN6885_KEYS", "key_for_shaft", "keyway_for_bore", "key_pressure", "key_shear_stress",
            "key_bearing_height", "key_bearing_length", "Thread", "METRIC_THREADS", "PROPERTY_CLASSES",
            "assembly_preload", "ASSEMBLY_PRELOADS", "TIGHTENING_FACTORS", "minimum_preload",
-           "friction_torque_capacity", "dowel_shear_stress"]
+           "friction_torque_capacity", "dowel_shear_stress", "HoleCircle", "hole_circle", "hole_circle_conflict"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -387,6 +387,78 @@ PROPERTY_CLASSES: dict[str, tuple[float, str]] = {
     "10.9": (940.0e6, "ISO 898-1: property class 10.9, R_p0.2 min 940 MPa"),
     "12.9": (1100.0e6, "ISO 898-1: property class 12.9, R_p0.2 min 1100 MPa"),
 }
+
+
+@dataclasses.dataclass(frozen=True)
+class HoleCircle:
+    """The plate's clearance holes for the plate-to-hub screws: ``count`` holes of ``diameter_m`` equally
+    spaced on a bolt circle, the first half a pitch from the keyway (so that none meets the keyway).
+
+    Attributes
+    ----------
+    count : int
+        Holes n [-].
+    circle_radius_m : float
+        Bolt-circle radius r_c [m].
+    diameter_m : float
+        Hole diameter d_h [m] (ISO 273 medium for the thread, :attr:`Thread.clearance_hole_m`).
+    thread : str
+        The screws' thread, for the drawing's callout.
+    """
+
+    count: int
+    circle_radius_m: float
+    diameter_m: float
+    thread: str = ""
+
+    @property
+    def outer_radius_m(self) -> float:
+        """r_c + d_h/2: how far out the holes cut into the plate [m]."""
+        return self.circle_radius_m + 0.5 * self.diameter_m
+
+    def angles_rad(self, keyway_angle_rad: float = 0.0) -> list[float]:
+        """The holes' polar angles, keyway + π/n + 2πk/n [rad] (one hole: opposite the keyway)."""
+        n = int(self.count)
+        return [keyway_angle_rad + math.pi / n + 2.0 * math.pi * k / n for k in range(n)]
+
+    def centres_m(self, keyway_angle_rad: float = 0.0) -> list[tuple[float, float]]:
+        """The holes' centres (x, y) in the cam frame [m]."""
+        r = self.circle_radius_m
+        return [(r * math.cos(a), r * math.sin(a)) for a in self.angles_rad(keyway_angle_rad)]
+
+
+def hole_circle(thread, count: int, circle_radius_m: float) -> HoleCircle:
+    """The :class:`HoleCircle` of ``count`` screws of ``thread`` on a circle of ``circle_radius_m`` (ISO 273
+    medium clearance holes)."""
+    t = get_thread(thread)
+    return HoleCircle(int(count), float(circle_radius_m), t.clearance_hole_m, t.designation)
+
+
+def hole_circle_conflict(holes: HoleCircle, bore_diameter_m: float, keyway_width_m: float = 0.0,
+                         keyway_depth_m: float = 0.0, keyway_angle_rad: float = 0.0) -> str | None:
+    """What keeps ``holes`` from being cut beside the bore and keyway, or ``None`` when they fit.
+
+    The holes must not cut into the bore, the keyway slot or each other (a ligament > 0 between edges:
+    the hub web beyond them is the design constraint ``min_hub_web_m``).
+    """
+    n, rc, rh = int(holes.count), holes.circle_radius_m, 0.5 * holes.diameter_m
+    rb = 0.5 * bore_diameter_m
+    if rc - rh <= rb:
+        return (f"the {n} holes of {2e3 * rh:g} mm on a {1e3 * rc:g} mm circle reach in to {1e3 * (rc - rh):.2f} mm, "
+                f"into the bore (radius {1e3 * rb:g} mm)")
+    if n > 1 and 2.0 * rc * math.sin(math.pi / n) <= 2.0 * rh:
+        return (f"{n} holes of {2e3 * rh:g} mm on a {1e3 * rc:g} mm circle overlap (centres "
+                f"{2e3 * rc * math.sin(math.pi / n):.2f} mm apart)")
+    if keyway_width_m > 0.0 and keyway_depth_m > 0.0:
+        xt, hw = rb + keyway_depth_m, 0.5 * keyway_width_m
+        for a in holes.angles_rad(keyway_angle_rad):
+            # the hole centre in the keyway's frame (slot 0 <= x <= xt, |y| <= hw)
+            x, y = rc * math.cos(a - keyway_angle_rad), rc * math.sin(a - keyway_angle_rad)
+            gap = math.hypot(max(0.0, x - xt, -x), max(0.0, abs(y) - hw))
+            if gap <= rh:
+                return (f"a hole of {2e3 * rh:g} mm on the {1e3 * rc:g} mm circle cuts into the keyway "
+                        f"({1e3 * gap:.2f} mm from its centre)")
+    return None
 
 
 def get_thread(designation) -> Thread:

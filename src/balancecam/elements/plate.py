@@ -111,8 +111,8 @@ def _keyway_outside_bore(bore_radius, width, depth, n=64):
 
 
 def plate_properties(x_m, y_m, thickness_m, density_kg_m3, bore_diameter_m=0.0,
-                     keyway_width_m=0.0, keyway_depth_m=0.0):
-    r"""Mass, inertia about the shaft and unbalance of a cam plate with bore and keyway.
+                     keyway_width_m=0.0, keyway_depth_m=0.0, holes_m=()):
+    r"""Mass, inertia about the shaft and unbalance of a cam plate with bore, keyway and screw holes.
 
     Parameters
     ----------
@@ -128,6 +128,9 @@ def plate_properties(x_m, y_m, thickness_m, density_kg_m3, bore_diameter_m=0.0,
         Hub keyway width b [m] (0: no keyway).
     keyway_depth_m : float
         Hub keyway depth t2 beyond the bore [m] (DIN 6885-1 "t2").
+    holes_m : sequence of (x, y, diameter)
+        Round through holes (the hub screws' clearance holes) [m]; they must
+        lie inside the plate and clear of the bore and keyway.
 
     Returns
     -------
@@ -142,7 +145,9 @@ def plate_properties(x_m, y_m, thickness_m, density_kg_m3, bore_diameter_m=0.0,
     +x axis whose bottom lies at x = d/2 + t2; its material from the bore
     outward (the part of the rectangle 0 ≤ x ≤ d/2 + t2, |y| ≤ b/2 outside the
     bore circle) is removed. The bore disc is removed with A = π d²/4,
-    J = π d⁴/32 about its centre.
+    J = π d⁴/32 about its centre. A hole of diameter d_h at (x_h, y_h) removes
+    A_h = π d_h²/4, first moments A_h (x_h, y_h) and, by the parallel-axis
+    theorem, J = A_h (d_h²/8 + x_h² + y_h²).
 
     Net properties are outline minus bore minus keyway:
     m = ρ t A, J_z = ρ t J_O, first moments ρ t A (x̄, ȳ), e = |(x̄, ȳ)|.
@@ -170,6 +175,12 @@ def plate_properties(x_m, y_m, thickness_m, density_kg_m3, bore_diameter_m=0.0,
         area -= ka
         qx -= kq
         j -= kj
+    for xh, yh, dh in holes_m:
+        ah = 0.25 * math.pi * float(dh) ** 2
+        area -= ah
+        qx -= ah * float(xh)
+        qy -= ah * float(yh)
+        j -= ah * (0.125 * float(dh) ** 2 + float(xh) ** 2 + float(yh) ** 2)
     rho_t = float(density_kg_m3) * float(thickness_m)
     mass = rho_t * area
     cx, cy = qx / area, qy / area
