@@ -120,3 +120,21 @@ def test_drawing_names_the_process_and_finish(tmp_path):
         export.check_manufacture({"process": 3})
     with pytest.raises(UserError, match="manufacture.speed"):
         export.check_manufacture({"speed": 3})
+
+
+def test_edge_note_is_the_chamfer_the_contact_line_counts(tmp_path):
+    # the Hertz check counts the line min(B - 2 r_s, t - 2c) (constraints.contact_line); the drawing's edge note
+    # must ask for that c on the track (a 0.2 mm break on a sharp-modelled 3 mm plate would load 13 % more line)
+    d = tmp_path / "design"
+    write_design(d)
+    design, lift, a = load_design(d)
+    drw = export.cam_drawing(lift, a["base_radius"], a["roller_radius"], a["offset"], a["gear_ratio"],
+                             a["bore_diameter"], a["keyway_width"], a["keyway_depth"])
+    notes = {}
+    for c in (None, 0.0, 0.5e-3):
+        res = drawing.write_workshop_drawing(tmp_path, drw, lift, a["base_radius"], a["roller_radius"],
+                                             track_chamfer_m=c)
+        notes[c] = " ".join(res["notes"]).replace("  ", " ")
+    assert "Break edges 0.2 × 45°" in notes[None]
+    assert "track edges sharp, deburred only" in notes[0.0] and "other edges break 0.2" in notes[0.0]
+    assert "track's edges 0.5 × 45°" in notes[0.5e-3]

@@ -184,7 +184,8 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
                            part="balancecam cam plate", plate_material=None, plate_thickness_m=None,
                            source=None, profile_tolerance_mm=PROFILE_TOLERANCE_MM, date=None,
                            stem="cam", svg_name="cam_drawing.svg", process: str | None = None,
-                           process_note: str | None = None, finish_ra_m: float | None = None):
+                           process_note: str | None = None, finish_ra_m: float | None = None,
+                           track_chamfer_m: float | None = None):
     """Write the workshop drawing ``cam.pdf`` and ``cam_drawing.svg`` of one cam plate.
 
     Parameters
@@ -208,6 +209,10 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
         hardness go to the title block).
     plate_thickness_m : float, optional
         Plate thickness [m]; "to be specified" when missing.
+    track_chamfer_m : float, optional
+        The chamfer on each edge of the cam track that the contact line
+        assumes (``mechanism.cam.plate_chamfer_m``; 0 = sharp, deburred only)
+        [m]; when missing, every edge is broken by the general 0.2 mm.
     source : str, optional
         The problem file (or lift table) the cam comes from.
     profile_tolerance_mm : float
@@ -429,7 +434,7 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
         f"Cam track: profile {profile_tolerance_mm:g} to A (ISO 1101); contour = cam.dxf layer CUT "
         f"({_outline_text(drawing)}, within {drawing.deviation_mm:.3f}).",
         f"Track square to the face within 0.02; track Ra {ra_um:g} µm.",
-        "Break edges 0.2 × 45°. Engrave 0° mark (cam.dxf layer MARK), 0.2 deep.",
+        _edge_note(track_chamfer_m) + " Engrave 0° mark (cam.dxf layer MARK), 0.2 deep.",
         note5,
     ]
     nx, ny = fx0 + 3.0, fy0 + th - 3.0
@@ -493,6 +498,23 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
                               "min_concave_curvature_radius": None if feat["concave"] is None else feat["concave"][0]},
             "profile_tolerance_mm": profile_tolerance_mm, "general_tolerance": GENERAL_TOLERANCE,
             "process": process_text, "process_note": process_note, "finish_ra_um": ra_um, "notes": lines}
+
+
+EDGE_BREAK_MM = 0.2
+"""The general edge break of the drawing [mm] (the edges off the cam track)."""
+
+
+def _edge_note(track_chamfer_m):
+    """The edge-break note: the track's edges as the contact line assumes them (a chamfer there shortens the
+    line the Hertz check counts), the others broken by :data:`EDGE_BREAK_MM`."""
+    if track_chamfer_m is None:
+        return f"Break edges {EDGE_BREAK_MM:g} × 45°."
+    c = float(track_chamfer_m) * 1e3
+    if c <= 0.0:
+        return (f"Cam track edges sharp, deburred only (the contact line counts the full thickness); "
+                f"other edges break {EDGE_BREAK_MM:g} × 45°.")
+    return (f"Chamfer the cam track's edges {c:g} × 45° (as the contact line counts them); "
+            f"other edges break {EDGE_BREAK_MM:g} × 45°.")
 
 
 def verify_pdf(path):

@@ -858,7 +858,8 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
         Label of the cut files; the drawing's part name.
     plate : dict, optional
         ``plate_material`` (key of :data:`balancecam.elements.contact.CAM_MATERIALS`)
-        and ``plate_thickness_m`` [m] for the drawing's title block and the STEP solid.
+        and ``plate_thickness_m`` [m] for the drawing's title block and the STEP solid,
+        ``plate_chamfer_m`` [m] for its edge note.
     source : str, optional
         The problem file or lift table, for the title block.
     outline : {"arcs", "spline"}, default "arcs"
@@ -933,7 +934,8 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
                                                plate_thickness_m=thickness, source=source,
                                                profile_tolerance_mm=drw.info["profile_tolerance_mm"],
                                                process=man["process"], process_note=man["note"],
-                                               finish_ra_m=man["finish_ra_m"])
+                                               finish_ra_m=man["finish_ra_m"],
+                                               track_chamfer_m=plate.get("plate_chamfer_m"))
                 verify_svg(st / "cam_drawing.svg")
                 staged += sheet["files"]
                 info["workshop_drawing"] = {k: sheet[k] for k in ("sheet", "scale", "profile_tolerance_mm",
