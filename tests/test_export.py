@@ -408,14 +408,20 @@ def test_shipped_design_dxf_holds_no_chord_polyline(shipped):
     assert not doc.audit().has_errors
     cut = [e for e in doc.modelspace() if e.dxf.layer == "CUT"]
     kinds = sorted({e.dxftype() for e in cut})
-    assert kinds == ["ARC", "LWPOLYLINE"]
+    assert kinds == ["ARC", "CIRCLE", "LWPOLYLINE"]
+    # the four M5 clearance holes the problem declares (mechanism.cam.hub_screws), 5.5 mm on the 15 mm circle
+    holes = [e for e in cut if e.dxftype() == "CIRCLE"]
+    assert len(holes) == 4
+    for e in holes:
+        assert math.hypot(e.dxf.center.x, e.dxf.center.y) == pytest.approx(15.0, abs=1e-9)
+        assert e.dxf.radius == pytest.approx(2.75, abs=1e-12)
     (hub,) = [e for e in cut if e.dxftype() == "LWPOLYLINE"]
     # the one polyline is the bore with its keyway: 17 mm bore, corners at (8.5 + 2.3, +-2.5)
     assert max(math.hypot(x, y) for x, y in hub.get_points("xy")) == pytest.approx(math.hypot(10.8, 2.5), abs=1e-9)
     doc = ezdxf.readfile(shipped["spline"]["dir"] / "cam.dxf")
     assert not doc.audit().has_errors
     cut = [e for e in doc.modelspace() if e.dxf.layer == "CUT"]
-    assert sorted(e.dxftype() for e in cut) == ["LWPOLYLINE", "SPLINE"]
+    assert sorted(e.dxftype() for e in cut) == ["CIRCLE"] * 4 + ["LWPOLYLINE", "SPLINE"]
     print(f"arcs: {shipped['arcs']['res']['drawing']['arcs']}, spline control points: "
           f"{shipped['spline']['res']['drawing']['spline_control_points']}")
 
