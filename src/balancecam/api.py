@@ -22,14 +22,17 @@ Cardoso et al., *Energies* 18(13) 3256, 2025.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
 from .asbuilt import next_backoffs
 from .constraints import REGISTRY
+from .elements.tolerances import get_process
 from .optimize.config import BackoffConfig
 from .optimize.solve import neighbour_start
 from .output import result_dir, write_json
@@ -163,7 +166,15 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     """
     if isinstance(problem, (str, Path)):
         problem = load_problem(problem)
-    design = _solve_once(problem, discrete, progress, workers)
+    if problem.design.tolerances.process_options:
+        return _choose_process(problem, discrete, progress, workers, as_built)
+    return _solve_for_process(problem, discrete, progress, workers, as_built)
+
+
+def _solve_for_process(problem, discrete, progress, workers, as_built, nominal: Design | None = None) -> Design:
+    """:func:`solve` for the one process of ``problem``: the design (``nominal`` when given: the process does
+    not change a nominal design), the reliability loop and the as-built check."""
+    design = nominal if nominal is not None else _solve_once(problem, discrete, progress, workers)
     lim = problem.design.constraints
     draws = problem.design.tolerances.draws if as_built is None else int(as_built)
     reliability = None
@@ -178,6 +189,108 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
             design.record.get("as_built", {}).get("all_checks_pass_probability", 0.0) >= lim.reliability)
         design.record["reliability"] = reliability
     return design
+
+
+def _with_process(problem, process: str):
+    """``problem`` cut by ``process`` alone (``design.tolerances.process``, no ``process_options``)."""
+    tol = dataclasses.replace(problem.design.tolerances, process=process, process_options=())
+    return problem.replace(design=dataclasses.replace(problem.design, tolerances=tol))
+
+
+def _process_row(process: str, design: Design, seconds: float) -> dict:
+    """One row of :data:`PROCESS_COLUMNS`: the process's design, its as-built pass share (fresh draws, or the
+    reliability loop's last draws when no fresh ones were checked) and its cost."""
+    r = design.record
+    ab, rel, m = r.get("as_built") or {}, r.get("reliability") or {}, r.get("metrics") or {}
+    share, lo, hi, on = ab.get("all_checks_pass_probability"), *(ab.get("all_checks_ci95") or (None, None)), ""
+    if share is not None:
+        on = f"{ab['draws']} fresh draws"
+    elif rel.get("iterations"):
+        last = [h for h in rel["iterations"] if "all_checks_pass_probability" in h][-1]
+        share, on = last["all_checks_pass_probability"], f"{rel['draws_per_iteration']} reliability-loop draws"
+    spring = r.get("spring") or {}
+    return {"process": process, "relative_cost": get_process(process).relative_cost, "status": design.status,
+            "residual_velocity_std_rad_s": m.get("residual_velocity_std_rad_s"),
+            "residual_to_stock_ratio": m.get("residual_to_stock_ratio"), "all_checks_pass_probability": share,
+            "ci95_low": lo, "ci95_high": hi, "pass_measured_on": on,
+            "least_passed": " ".join((ab.get("least_passed") or [])[:3]), "reliability_stopped": rel.get("stopped", ""),
+            "backoff": " ".join(f"{k}={v:.4g}" for k, v in sorted((rel.get("backoff") or {}).items())),
+            "wire_diameter_m": spring.get("wire_diameter_m"), "active_coils": spring.get("active_coils"),
+            "chosen": False, "seconds": seconds}
+
+
+def choose_process(rows: list, rule: str = "smoothest", within: float = 0.05, reliability: float = 0.0):
+    """Which process of :data:`PROCESS_COLUMNS` rows ``design.tolerances.process_choice`` picks.
+
+    Eligible are the processes with a design whose as-built pass share reaches ``reliability`` (all with a
+    design when it is 0). ``"smoothest"`` takes the lowest residual speed std, the cheaper of equal ones;
+    ``"cheapest"`` the cheapest whose residual is at most ``(1 + within)`` times the smoothest eligible one's.
+    When no process reaches ``reliability``, the one that passes most is taken, and the reason says so.
+
+    Returns
+    -------
+    (int or None, str)
+        The row chosen (None when no process has a design) and why, in one sentence.
+    """
+    ok = [i for i, r in enumerate(rows) if r["status"] == "optimal"]
+    if not ok:
+        return None, "no process gives a design"
+    share = {i: rows[i]["all_checks_pass_probability"] for i in ok}
+    elig = [i for i in ok if reliability <= 0 or (share[i] is not None and share[i] >= reliability)]
+    if not elig:
+        best = max(ok, key=lambda i: (share[i] or 0.0, -rows[i]["relative_cost"]))
+        return best, (f"no process reaches {100 * reliability:g} % as built; {rows[best]['process']} passes the most "
+                      f"({100 * (share[best] or 0.0):.2f} %)")
+    res = {i: rows[i]["residual_velocity_std_rad_s"] for i in elig}
+    smooth = min(res.values())
+    slack = 1e-9 if rule == "smoothest" else float(within)
+    near = [i for i in elig if res[i] <= smooth * (1.0 + slack)]
+    k = min(near, key=lambda i: (rows[i]["relative_cost"], res[i]))
+    held = f" of those that pass {100 * reliability:g} % as built" if reliability > 0 else ""
+    if rule == "smoothest":
+        tied = (f", the cheapest of {len(near)} equally smooth ({', '.join(rows[i]['process'] for i in near)})"
+                if len(near) > 1 else "")
+        return k, (f"{rows[k]['process']}: the smoothest{held} ({res[k]:.4g} rad/s, relative cost "
+                   f"{rows[k]['relative_cost']:g}{tied})")
+    return k, (f"{rows[k]['process']}: the cheapest{held} within {100 * within:g} % of the smoothest "
+               f"({res[k]:.4g} against {smooth:.4g} rad/s, relative cost {rows[k]['relative_cost']:g})")
+
+
+def _choose_process(problem, discrete, progress, workers, as_built) -> Design:
+    """Solve ``problem`` for each process of ``design.tolerances.process_options`` and return the one
+    :func:`choose_process` picks, its record holding every process's row (``design.json["process_choice"]``).
+
+    A nominal design (reliability 0) does not depend on the process: it is solved once, and each process only
+    checks it as built. With a reliability, each process has its own loop and design.
+    """
+    tol, lim = problem.design.tolerances, problem.design.constraints
+    designs, rows, nominal = [], [], None
+    for n, process in enumerate(tol.process_options):
+        if progress:
+            print(f"[{problem.name}] process {process} ({n + 1}/{len(tol.process_options)})", file=sys.stderr,
+                  flush=True)
+        t0 = time.perf_counter()
+        reuse = None
+        if lim.reliability <= 0 and nominal is not None:
+            reuse = Design(_with_process(nominal.problem, process), nominal.outcome, copy.deepcopy(nominal.record),
+                           nominal.search)
+            reuse.record.pop("as_built", None)
+        d = _solve_for_process(_with_process(problem, process), discrete, progress, workers, as_built, nominal=reuse)
+        if lim.reliability <= 0 and nominal is None and d.status == "optimal":
+            nominal = d
+        designs.append(d)
+        rows.append(_process_row(process, d, time.perf_counter() - t0))
+    k, why = choose_process(rows, tol.process_choice, tol.process_within, lim.reliability)
+    chosen = designs[0 if k is None else k]
+    for i, r in enumerate(rows):
+        r["chosen"] = i == k
+    chosen.record["process_choice"] = {"options": list(tol.process_options), "rule": tol.process_choice,
+                                       "within": tol.process_within, "reliability": lim.reliability,
+                                       "chosen": None if k is None else rows[k]["process"], "reason": why,
+                                       "rows": rows}
+    if progress:
+        print(f"[{problem.name}] process: {why}", file=sys.stderr, flush=True)
+    return chosen
 
 
 def _solve_once(problem, discrete, progress, workers, init=None) -> Design:

@@ -154,9 +154,50 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
         files += plot_transients(out, record)
     if as_built_rows:
         files += write_as_built(out, record["as_built"], as_built_rows, plots=plots)
+    if record.get("process_choice"):
+        files += write_processes(out, record["process_choice"], plots=plots)
     record["files"] = sorted(set(files + ["design.json"]))
     write_json(out / "design.json", record)
     return record["files"]
+
+
+#: ``design.json["process_choice"]["rows"]`` and ``processes.csv``: one row per process of
+#: ``design.tolerances.process_options`` (balancecam.api.choose_process).
+PROCESS_COLUMNS = ("process", "relative_cost", "status", "residual_velocity_std_rad_s", "residual_to_stock_ratio",
+                   "all_checks_pass_probability", "ci95_low", "ci95_high", "pass_measured_on", "least_passed",
+                   "reliability_stopped", "backoff", "wire_diameter_m", "active_coils", "chosen", "seconds")
+
+
+def write_processes(out: Path, choice: dict, *, plots: bool = True) -> list[str]:
+    """``processes.csv`` (one row per cutting process the solve chose among) and ``processes.png``: each
+    process's residual against its relative cost, with its as-built pass share."""
+    out = Path(out)
+    rows = [{c: ("" if r.get(c) is None else r.get(c)) for c in PROCESS_COLUMNS} for r in choice["rows"]]
+    write_rows_csv(out / "processes.csv", rows, PROCESS_COLUMNS)
+    files = ["processes.csv"]
+    if not plots:
+        return files
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    for r in choice["rows"]:
+        if r["residual_velocity_std_rad_s"] is None:
+            continue
+        share = r["all_checks_pass_probability"]
+        held = share is not None and share >= choice["reliability"]
+        ax.plot(r["relative_cost"], r["residual_velocity_std_rad_s"], "o" if held else "x", ms=9 if r["chosen"] else 6,
+                color="tab:green" if r["chosen"] else "tab:blue" if held else "tab:red")
+        label = r["process"] + ("" if share is None else f"\n{100 * share:.1f} % pass as built")
+        ax.annotate(label + (" (chosen)" if r["chosen"] else ""), (r["relative_cost"], r["residual_velocity_std_rad_s"]),
+                    textcoords="offset points", xytext=(7, 4), fontsize=8)
+    ax.set_xlabel("relative cost of cutting the cam (elements.tolerances.PROCESSES, assumed)")
+    ax.set_ylabel("residual crank-speed std [rad/s]")
+    rel = choice["reliability"]
+    ax.set_title(f"cutting process, rule '{choice['rule']}'" + (f", each held to {100 * rel:g} % as built" if rel else ""))
+    ax.margins(x=0.25, y=0.2)
+    fig.tight_layout()
+    fig.savefig(out / "processes.png", dpi=110)
+    plt.close(fig)
+    return files + ["processes.png"]
 
 
 def cam_manufacture(problem) -> dict | None:

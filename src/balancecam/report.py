@@ -288,6 +288,28 @@ def reliability_blocks(blocks: list, rel: dict | None) -> None:
                              [(k, _percent(v)) for k, v in sorted(rel["backoff"].items())]))
 
 
+def process_blocks(blocks: list, choice: dict | None, folder: Path) -> None:
+    """The cutting process chosen among ``design.tolerances.process_options`` (``design.json["process_choice"]``)."""
+    if not choice:
+        return
+    blocks.append(("h2", "Cutting process: a discrete design choice"))
+    held = (f"each designed to pass every check in {100 * choice['reliability']:g} % of its as-built mechanisms"
+            if choice["reliability"] else "one nominal design (the process does not change it), each checked as built")
+    blocks.append(("p", f"Processes {', '.join(choice['options'])}, {held}; rule '{choice['rule']}'. "
+                        f"**{choice['reason']}.** This folder is that design; `processes.csv` lists them all."))
+    blocks.append(_table(("process", "relative cost", "residual speed std [rad/s]", "× stock", "pass every check [%]",
+                          "measured on", "back-offs", ""),
+                         [(row["process"], _fmt(row["relative_cost"]), _fmt(row["residual_velocity_std_rad_s"]),
+                           _fmt(row["residual_to_stock_ratio"], digits=3),
+                           "" if row["all_checks_pass_probability"] is None
+                           else _fmt(100 * row["all_checks_pass_probability"], digits=4),
+                           row["pass_measured_on"], row["backoff"] or "none",
+                           "chosen" if row["chosen"] else row["status"] if row["status"] != "optimal" else "")
+                          for row in choice["rows"]]))
+    if (folder / "processes.png").is_file():
+        blocks.append(("img", "processes.png", "each process's residual speed std against its relative cost"))
+
+
 def design_verdict(record: dict) -> tuple[str, str, str]:
     """The worst verdict of every check and warning of a design record.
 
@@ -417,6 +439,7 @@ def report_blocks(record: dict, folder: Path) -> list:
                             f"{ps['alignment']}"))
     as_built_blocks(blocks, r.get("as_built"), folder)
     reliability_blocks(blocks, r.get("reliability"))
+    process_blocks(blocks, r.get("process_choice"), folder)
     el = r.get("elements") or {}
     if el.get("speeds"):
         blocks.append(("h2", "Machine elements across the speed range"))

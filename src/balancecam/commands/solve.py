@@ -79,5 +79,12 @@ def run(args) -> int:
               f"back-offs " + (", ".join(f"{k} {100 * v:.2g} %" for k, v in sorted(rel["backoff"].items())) or "none"))
     if record.get("as_built"):
         print("  " + as_built_line(record["as_built"]))
+    pc = record.get("process_choice")
+    if pc:
+        print(f"  process ({pc['rule']}): {pc['reason']}; " + "; ".join(
+            f"{r['process']} x{r['relative_cost']:g} " + ("no design" if r["residual_velocity_std_rad_s"] is None else
+                                                        f"{r['residual_velocity_std_rad_s']:.4g} rad/s")
+            + ("" if r["all_checks_pass_probability"] is None else f" {100 * r['all_checks_pass_probability']:.1f} %")
+            for r in pc["rows"]))
     print(f"wrote {out}/")
     return 0

@@ -226,6 +226,8 @@ class TargetsConfig:
                                "max_speed_fluctuation or speed_fluctuation_class")
 
 
+#: How ``design.tolerances.process_options`` are chosen among (balancecam.api.choose_process).
+PROCESS_CHOICES = ("smoothest", "cheapest")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -235,6 +237,9 @@ class TolerancesConfig:
     seed: int = param(2028, unit="-", ge=0, doc="Seed of the draws (the same seed gives the same mechanisms)")
     dimension_distribution: str = param("normal", choices=DISTRIBUTIONS, doc="Distribution of the banded dimensions (spring, profile band): 'normal' = σ = band/3, truncated at the band (parts outside it are rejected at inspection); 'uniform' over the band")
     process: str = param("laser", choices=tuple(PROCESSES), doc="How the cam track is cut: its profile band, finish and error spectrum (balancecam.elements.tolerances.PROCESSES: ISO 9013 laser, wire EDM, milled, ground)")
+    process_options: list[str] = param((), choices=tuple(PROCESSES), doc="Cutting processes the solve chooses among, a discrete design choice: each is solved (with its own reliability loop when design.constraints.reliability > 0) and checked as built, processes.csv/png compare residual, relative cost and as-built pass, and process_choice picks one; empty = process alone")
+    process_choice: str = param("smoothest", choices=PROCESS_CHOICES, doc="How process_options are chosen among, over the processes whose design passes every check in design.constraints.reliability of its as-built draws (all when it is 0): 'smoothest' = the lowest residual (ties: the cheaper); 'cheapest' = the cheapest whose residual is within process_within of the smoothest")
+    process_within: float = param(0.05, unit="-", ge=0, le=10, doc="process_choice = 'cheapest': how far [fraction] above the smoothest process's residual a cheaper process may be")
     profile_band_m: float = param(0.0, unit="m", ge=0, doc="Profile tolerance ± of the track (0 = the process's); the error is spread over the cam harmonics by the process's spectrum and goes through the coil's wave equation at every speed")
     spring_grade: int = param(2, unit="-", ge=1, le=3, doc="EN 15800 quality grade of the spring (1 fine, 2 the makers' standard, 3 coarse): the mean coil diameter's tolerance")
     wire_diameter_tolerance_m: float = param(0.05e-3, unit="m", ge=0, doc="Wire diameter ± (assumed 0.05 mm for 7.5-10 mm oil-hardened wire; check the wire standard's tolerance class, EN 10270-2 / EN 10218-2)")
@@ -246,6 +251,13 @@ class TolerancesConfig:
     phase: str = param("given", choices=("given", "half_tooth"), doc="'given' = uniform over ± phase_tolerance_deg; 'half_tooth' = uniform over ± 180°/cam_teeth (meshing to the nearest tooth without marks)")
     friction_tolerance_fraction: float = param(0.25, unit="-", ge=0, lt=1, doc="Guide friction coefficients ± fraction, uniform (assumed: the tables give ranges, not values)")
     follower_mass_tolerance_fraction: float = param(0.05, unit="-", ge=0, lt=0.5, doc="Follower mass ± fraction, uniform (assumed: an estimate before the parts are weighed)")
+
+    def check(self, path):
+        seen = set()
+        for i, p in enumerate(self.process_options):
+            if p in seen:
+                raise ProblemError(f"{path}.process_options[{i}]", f"{p!r} is listed twice")
+            seen.add(p)
 
 
 @dataclasses.dataclass(frozen=True)
