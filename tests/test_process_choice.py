@@ -68,3 +68,17 @@ def test_process_options_end_to_end(tmp_path):
 def test_a_process_listed_twice_names_its_key():
     with pytest.raises(ProblemError, match=r"^design\.tolerances\.process_options\[1\]"):
         coarse_problem(VERY_COARSE, tolerances__process_options=["laser", "laser"])
+
+
+def test_cli_process_errors_are_one_line(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    problem = Path(__file__).resolve().parents[1] / "problems" / "gx120_optimal.toml"
+    for bad, word in ((["laser", "laser"], "twice"), (["lazer"], "invalid choice")):
+        r = subprocess.run([sys.executable, "-m", "balancecam", "solve", str(problem), "--process", *bad,
+                            "--out", str(tmp_path / "out")], capture_output=True, text=True)
+        assert r.returncode == 2 and word in r.stderr and "Traceback" not in r.stderr
+        assert r.stderr.strip().count("\n") == 0
+        assert not (tmp_path / "out").exists()

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
 
 from ..api import solve
+from ..elements.tolerances import PROCESSES
+from ..errors import UserError
 from ..output import check_out
 from ..problem import load_problem
 from ..report import as_built_line, conflict_rows
@@ -28,11 +31,27 @@ def register(subparsers):
     p.add_argument("--as-built", type=draws_arg, default=None, metavar="N",
                    help="seeded as-built mechanisms checked after the design (default: the problem's "
                         "design.tolerances.draws; 0 = none): design.json['as_built'], as_built.csv, as_built.png")
+    p.add_argument("--process", nargs="+", choices=tuple(PROCESSES), metavar="PROCESS",
+                   help="how the cam is cut: one process sets design.tolerances.process; several are chosen among "
+                        "(design.tolerances.process_options, the rule process_choice): processes.csv, processes.png. "
+                        f"One of {', '.join(PROCESSES)}")
     p.set_defaults(func=run)
 
 
+def with_processes(problem, processes):
+    """``problem`` cut by ``processes`` (``solve --process``): one sets the process, several are chosen among."""
+    if not processes:
+        return problem
+    if len(set(processes)) != len(processes):
+        raise UserError(f"--process: {' '.join(processes)} lists a process twice")
+    tol = problem.design.tolerances
+    tol = (dataclasses.replace(tol, process=processes[0], process_options=()) if len(processes) == 1
+           else dataclasses.replace(tol, process_options=tuple(processes)))
+    return problem.replace(design=dataclasses.replace(problem.design, tolerances=tol))
+
+
 def run(args) -> int:
-    problem = load_problem(args.problem)
+    problem = with_processes(load_problem(args.problem), args.process)
     check_lift_band(problem)
     out = Path(args.out) if args.out else Path("results") / problem.name
     check_out(out)  # refused before the solve, not after it
