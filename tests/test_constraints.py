@@ -220,8 +220,8 @@ def test_nlp_plate_inertia_matches_the_cut_outline_within_the_radial_offset_erro
     #     measured along the radius, is (closed form for a pitch curve of curvature κ, roller
     #     radius R_r, pressure angle ψ: distance to the centre of curvature minus ρ_s)
     #         δ = [sqrt(1 + a² − 2 a cos ψ) − (1 − a)] / (κ cos ψ),  a = R_r κ,
-    #     so ΔI ≈ ρ t ∮ (r − R_r)³ δ dφ, plus the keyway ρ t w t₂ (d/2 + t₂/2)² plate_of
-    #     removes. This is first order in δ/r (≤ 4 %); the neglected terms are of relative size
+    #     so ΔI ≈ ρ t ∮ (r − R_r)³ δ dφ, plus the keyway ρ t w t₂ (d/2 + t₂/2)² and the hub
+    #     screws' holes plate_of removes. This is first order in δ/r (≤ 4 %); the neglected terms are of relative size
     #     ψ²/2 ≤ 8 % (ψ ≤ 22.4°): the measured excess must match within 10 %.
     problem, out, env = solved
     mech, x = out.mechanism, out.nlp.x
@@ -245,6 +245,8 @@ def test_nlp_plate_inertia_matches_the_cut_outline_within_the_radial_offset_erro
     assert np.all(gap >= 0)
     ring = rho_t * np.sum((r - Rr) ** 3 * gap) * (2 * math.pi / n)
     key = rho_t * hw.keyway_width_m * hw.keyway_depth_m * (0.5 * hw.bore_diameter_m + 0.5 * hw.keyway_depth_m) ** 2
+    # and the hub screws' clearance holes plate_of removes (parallel-axis closed form, A_h (d_h²/8 + r_c²) each)
+    key += rho_t * sum(0.25 * math.pi * d * d * (d * d / 8 + x * x + y * y) for x, y, d in hw.hub_hole_cuts_m())
     excess = I_nlp - I_cut
     assert excess > 0.0                                                                  # (ii) one-sided
     assert excess == pytest.approx(ring + key, rel=0.10)

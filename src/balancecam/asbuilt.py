@@ -334,8 +334,9 @@ def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int
 
 
 def _passes(margin):
-    """A relative margin to the nominal limit that passes (scalar or array; 1e-9 of the limit for rounding)."""
-    return margin >= -1e-9
+    """A relative margin to the nominal limit that passes (scalar or array), to the record's
+    :data:`balancecam.constraints.SATISFIED_RTOL`."""
+    return margin >= -cons_.SATISFIED_RTOL
 
 
 def _progress(log, tag, results, done, total, t0):

@@ -1105,6 +1105,11 @@ def limit_of(c: Constraint, q, lim, fraction: float):
 # ---------------------------------------------------------------------------
 
 
+SATISFIED_RTOL = 1e-6
+"""A check is satisfied up to this fraction of its limit (rounding of the checking simulation): the record's
+``satisfied`` and the as-built draws' pass (:func:`balancecam.asbuilt.as_built`) both use it."""
+
+
 def record(c: Constraint, value, limit, nominal_limit, where: str = "") -> dict:
     """One constraint record for ``design.json`` and the report.
 
@@ -1122,7 +1127,7 @@ def record(c: Constraint, value, limit, nominal_limit, where: str = "") -> dict:
         ok = True
     else:
         margin = _signed_margin(c, value, limit)
-        ok = bool(margin >= -1e-6 * max(abs(limit), c.scale * 1e-3))
+        ok = bool(margin >= -SATISFIED_RTOL * max(abs(limit), c.scale * 1e-3))
     rel = (margin / abs(limit)) if (margin is not None and math.isfinite(margin) and limit not in (0.0,)
                                     and math.isfinite(limit)) else None
     rec = {"value": value, "limit": limit, "nominal_limit": float(nominal_limit), "kind": c.kind, "unit": c.unit,
