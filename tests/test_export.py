@@ -564,3 +564,21 @@ def test_cam_command(tmp_path, capsys):
                  "--bore-mm", "6", "--out", str(out2)]) == 1
     assert json.loads((out2 / "check.json").read_text())["constraints"]["undercut"]["ok"] is False
     assert not (out2 / "cam.dxf").exists()
+
+
+def test_arc_deviation_is_measured_against_the_owning_arc():
+    # gx120_construction fitted at 0.01 mm (a tenth of the laser's 0.1 mm band, as solve fits it): a long arc
+    # (16 mm) ends in short ones, and a surface sample near its end has only the short arcs' starts and midpoints
+    # among its 6 nearest; it was measured 0.59 mm off and the cut files were refused. Second method: the distance
+    # of every 7th fine sample to every arc of the chain (brute force) must not exceed the measured deviation,
+    # and both lie within the tolerance.
+    design, lift, a = load_design(Path(__file__).resolve().parents[1] / "results" / "gx120_construction")
+    outline, _ = export_outline.arc_outline(lift, a["base_radius"], a["roller_radius"], a["offset"], 1e-5)
+    arcs = outline.arcs
+    n = 8 * outline.info["fit_samples"]
+    phi = 2 * np.pi * np.arange(0, n, 7) / n
+    s, s1 = lift(phi)[:2]
+    pts = np.column_stack(cam.cam_surface(phi, s, s1, a["base_radius"], a["roller_radius"], a["offset"]))
+    brute = np.min(np.stack([arcs.distance(pts, np.full(len(pts), k)) for k in range(len(arcs))], axis=1), axis=1)
+    assert brute.max() <= outline.deviation_m * (1 + 1e-9) <= 1e-5 * (1 + 1e-3)
+    print(f"{len(arcs)} arcs, measured {outline.deviation_m * 1e6:.3f} um, brute force {brute.max() * 1e6:.3f} um")

@@ -178,12 +178,15 @@ def _measure_arcs(arcs, lift, base_radius, roller_radius, offset, n_fine):
     phi = 2.0 * math.pi * np.arange(n_fine) / n_fine
     fine = _surface(lift, phi, base_radius, roller_radius, offset)
     tree = cKDTree(fine)
-    # surface -> arcs: each fine sample against the arcs that own its 6 nearest arc starts and midpoints
-    # (the distance to some of the chain's arcs bounds the distance to the chain from above)
+    # surface -> arcs: each fine sample against the arcs that own its 6 nearest arc starts and midpoints, and
+    # their neighbours along the chain (the distance to some of the chain's arcs bounds the distance to the chain
+    # from above; without the neighbours, a sample near the end of a long arc followed by short ones found only
+    # the short ones' points and was measured 0.59 mm off an arc it lies 0.15 µm from, gx120_construction)
+    m = len(arcs)
     mids = np.vstack([arcs.start, arcs.midpoints()])
-    owner = np.concatenate([np.arange(len(arcs)), np.arange(len(arcs))])
+    owner = np.concatenate([np.arange(m), np.arange(m)])
     _, near = cKDTree(mids).query(fine, k=min(6, len(mids)))
-    cand = owner[near]
+    cand = np.concatenate([owner[near], (owner[near] - 1) % m, (owner[near] + 1) % m], axis=1)
     d = np.min(np.stack([arcs.distance(fine, cand[:, j]) for j in range(cand.shape[1])], axis=1), axis=1)
     to_arcs = float(d.max())
     # arcs -> surface: points along the arcs to the fine polyline (nearest two segments)
