@@ -1,4 +1,4 @@
-"""The cost of reliability: gx120_optimal solved at several reliabilities for two cutting processes.
+"""The cost of reliability: a shipped problem (gx120_optimal) solved at several reliabilities and cutting processes.
 
 For each (process, reliability) the shipped problem is solved with ``design.tolerances.process`` and
 ``design.constraints.reliability`` replaced (reliability 0 = the nominal design), and its as-built check run
@@ -9,7 +9,8 @@ the process's relative cost (``balancecam.elements.tolerances.PROCESSES``).
 Each folder is written slim (record, profile, spring sheet and report; no cut files or plots).
 
 Run: ``python scripts/reliability_study.py [--draws 2000] [--out results/reliability]`` (about 80 min on 2 cores;
-``--cases laser:0.999 --draws 10000`` for one case).
+``--cases laser:0.999 --draws 10000`` for one case; ``--problem generator_196cc --cases laser:0 laser:0.99``
+for another problem, into results/reliability_<problem>/).
 """
 
 from __future__ import annotations
@@ -40,7 +41,9 @@ NUMERIC = ("reliability", "relative_cost", "residual_velocity_std_rad_s", "resid
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--draws", type=int, default=2000)
-    ap.add_argument("--out", default=str(ROOT / "results" / "reliability"))
+    ap.add_argument("--problem", default="gx120_optimal",
+                    help="a shipped design problem (problems/<name>.toml; default gx120_optimal)")
+    ap.add_argument("--out", help="output folder (default results/reliability, or results/reliability_<problem>)")
     ap.add_argument("--cases", nargs="+", metavar="PROCESS:R",
                     help="only these cases (e.g. laser:0.99); their rows replace the table's, the rest are kept")
     args = ap.parse_args(argv)
@@ -51,8 +54,9 @@ def main(argv=None) -> int:
     from balancecam.elements.tolerances import get_process
     from balancecam.problem import load_problem
 
-    base = load_problem(ROOT / "problems" / "gx120_optimal.toml")
-    out = Path(args.out)
+    base = load_problem(ROOT / "problems" / f"{args.problem}.toml")
+    out = Path(args.out or ROOT / "results" / ("reliability" if args.problem == "gx120_optimal"
+                                                else f"reliability_{args.problem}"))
     out.mkdir(parents=True, exist_ok=True)
     table = out / "reliability.csv"
     kept = []
