@@ -176,6 +176,7 @@ class Hardware:
     ambient_temperature_C: float = 40.0
     hub_joint_capacity_Nm: float = 0.0
     hub_holes: object = None
+    material_reliability: float = 0.5
 
     @property
     def hub_hole_radius_m(self) -> float:
@@ -257,8 +258,9 @@ class Hardware:
 
     @property
     def rod_endurance_limit_Pa(self) -> float:
-        """Endurance limit S_e of the rod in non-rotating bending [Pa] (Shigley Eq. 6-18, Marin factors)."""
-        return rod.rod_endurance_limit(self.rod_material, self.rod_diameter_m)
+        """Endurance limit S_e of the rod in non-rotating bending at :attr:`material_reliability` [Pa]
+        (Shigley Eq. 6-18, Marin factors)."""
+        return rod.rod_endurance_limit(self.rod_material, self.rod_diameter_m, reliability=self.material_reliability)
 
     def contact_allowable_Pa(self, omega_rad_s, design_life_h):
         """Contact allowable S_c Z_N(N)/Z_N(N_ref) at the cycles of ``design_life_h`` at crank speed ω [Pa].
@@ -276,8 +278,10 @@ class Hardware:
         return m.allowable_contact_Pa * contact.contact_life_factor(cycles, self.contact_life_curve, m.contact_cycles)
 
 
-def hardware_from_config(mech_cfg, gear_ratio: float, *, plate_thickness_m: float | None = None) -> Hardware:
-    """:class:`Hardware` from a ``[mechanism]`` section; the gear teeth must give ``gear_ratio``."""
+def hardware_from_config(mech_cfg, gear_ratio: float, *, plate_thickness_m: float | None = None,
+                         material_reliability: float = 0.5) -> Hardware:
+    """:class:`Hardware` from a ``[mechanism]`` section; the gear teeth must give ``gear_ratio``;
+    ``material_reliability`` is ``design.constraints.material_reliability``."""
     c, f, gcfg = mech_cfg.cam, mech_cfg.follower, mech_cfg.gears
     if abs(gcfg.cam_teeth / gcfg.crank_teeth - gear_ratio) > 1e-9:
         raise UserError(f"mechanism.gears.cam_teeth: {gcfg.cam_teeth} / crank_teeth {gcfg.crank_teeth} = "
@@ -304,6 +308,7 @@ def hardware_from_config(mech_cfg, gear_ratio: float, *, plate_thickness_m: floa
         hub_joint_capacity_Nm=_hub_joint_capacity(c),
         hub_holes=(hub.hole_circle(c.hub_screw_thread, c.hub_screws, c.hub_screw_circle_radius_m)
                    if c.hub_screws else None),
+        material_reliability=float(material_reliability),
         **_camshaft(mech_cfg.camshaft, c.bore_diameter_m))
 
 
@@ -1033,7 +1038,8 @@ def rod_fatigue_safety(q):
     m = np.asarray(q["rod_moment_Nm"], dtype=float)
     hw = q["hw"]
     return float(rod.rod_fatigue_safety(0.5 * (m.max() - m.min()), 0.5 * (m.max() + m.min()), hw.rod_diameter_m,
-                                        hw.rod_material, fatigue_notch_factor=hw.rod_notch_factor))
+                                        hw.rod_material, fatigue_notch_factor=hw.rod_notch_factor,
+                                        reliability=hw.material_reliability))
 
 
 def _guide_temperature(q, pv_a, pv_b):
@@ -1069,7 +1075,8 @@ def shaft_fatigue_safety(q):
     return float(shaft.shaft_fatigue_safety(m, 0.5 * (t.max() - t.min()), 0.5 * (t.max() + t.min()),
                                             hw.shaft_diameter_m, hw.shaft_material,
                                             fatigue_notch_factor_bending=k.bending,
-                                            fatigue_notch_factor_torsion=k.torsion or k.bending, finish="machined"))
+                                            fatigue_notch_factor_torsion=k.torsion or k.bending, finish="machined",
+                                            reliability=hw.material_reliability))
 
 
 def _convex_surface_radius(q):

@@ -162,9 +162,15 @@ def mechanism_from_problem(problem, lift: LiftLaw, *, gear_ratio: float, smoothi
                      follower_mass_kg=m.follower.mass_kg, guide_spacing_m=m.follower.guide_spacing_m,
                      guide_overhang_m=m.follower.guide_overhang_m, mu_bushing=m.follower.friction_bushing,
                      mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
-                     hardware=hardware_from_config(m, gear_ratio, plate_thickness_m=plate_thickness_m),
+                     hardware=hardware_from_config(m, gear_ratio, plate_thickness_m=plate_thickness_m,
+                                                   material_reliability=_material_reliability(problem)),
                      smoothing_window_deg=float(smoothing_window_deg), peened=m.spring.peened,
                      max_harmonic=int(max_harmonic))
+
+
+def _material_reliability(problem) -> float:
+    """``design.constraints.material_reliability`` (0.5, the mean S-N curve, without a ``[design]``)."""
+    return problem.design.constraints.material_reliability if problem.design is not None else 0.5
 
 
 @dataclasses.dataclass

@@ -15,6 +15,7 @@ from ..engine.config import LoadConfig
 from ..errors import ProblemError
 from ..flywheel import SPEED_FLUCTUATION_CLASSES
 from ..constraints import REGISTRY
+from ..elements.fatigue import RELIABILITY_FACTORS
 from ..elements.tolerances import DISTRIBUTIONS, PROCESSES
 from ..schema import param, section
 
@@ -131,6 +132,7 @@ class ConstraintsConfig:
     anti_backlash_safety_factor: float = param(1.25, unit="-", gt=0, doc="A split anti-backlash gear's spring torque / this ≥ the largest reversing cam torque at every speed (the spring relaxes; the flank must never open)")
     shaft_fatigue_safety_factor: float = param(1.5, unit="-", ge=0, doc="DE-Goodman fatigue safety of the camshaft at the keyseat under the cam (checked at every speed, not held by the NLP; 0 = off)")
     rod_fatigue_safety_factor: float = param(1.5, unit="-", ge=0, doc="Modified-Goodman fatigue safety of the follower rod in bending at bush A, at every speed of the range (0 = off)")
+    material_reliability: float = param(0.5, unit="-", doc="Survival probability of the rod's and the camshaft's endurance limits: Shigley's Marin factor k_e (Table 6-5, 8 % standard deviation of S_e; 0.99 -> 0.814) multiplies them in the NLP and the check. 0.5 = the mean S-N curve, the material scatter then left to the safety factors (the contact and gear allowables are AGMA's, at 99 % already). One of balancecam.elements.fatigue.RELIABILITY_FACTORS")
     design_life_h: float = param(1000.0, unit="h", ge=0, doc="Running hours the cam track must carry its contact stress: the contact allowable is the material's at its own cycle basis times the life factor Z_N of mechanism.cam.contact_life_curve at (cam turns per hour × this) at the range's top speed (0 = the allowable's own basis, no life factor); also the camshaft bearings' required life")
     min_roller_life_h: float = param(0.0, unit="h", ge=0, doc="Rating life L10h of the roller bearing (ISO 281) at every speed of the range, at least (0 = off)")
     gear_safety_factor: float = param(1.0, unit="-", gt=0, doc="Gear bending and contact stresses ≤ allowables / this (the bending allowable already carries the 0.7 reversed-load factor)")
@@ -144,6 +146,9 @@ class ConstraintsConfig:
     backoff: list[BackoffConfig] = param((), doc="Constraints held further inside their limits ([[design.constraints.backoff]] constraint, fraction); the reliability loop writes its own into the record's 'reliability'")
 
     def check(self, path):
+        if self.material_reliability not in RELIABILITY_FACTORS:
+            raise ProblemError(f"{path}.material_reliability", f"must be one of {', '.join(f'{r:g}' for r in RELIABILITY_FACTORS)} "
+                               f"(Shigley Table 6-5), got {self.material_reliability:g}")
         if self.max_speed_rpm and self.min_speed_rpm > self.max_speed_rpm:
             raise ProblemError(f"{path}.min_speed_rpm", f"must not exceed max_speed_rpm ({self.max_speed_rpm:g}), got {self.min_speed_rpm:g}")
     max_spring_mass_kg: float = param(math.inf, unit="kg", gt=0, doc="Spring (active coils) mass at most (inf = off)")

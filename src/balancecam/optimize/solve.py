@@ -128,7 +128,8 @@ def envelope(problem, gear_ratio: float, operating_rpm=None) -> Envelope:
         mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
         material=m.spring.material, ends=m.spring.ends, end_support=m.spring.end_condition,
         peened=m.spring.peened, rate_override_N_per_m=m.spring.rate_N_per_m,  # a measured rate overrides Eq. 47
-        gear_ratio=gear_ratio, limits=problem.design.constraints, hardware=hardware_from_config(m, gear_ratio),
+        gear_ratio=gear_ratio, limits=problem.design.constraints,
+        hardware=hardware_from_config(m, gear_ratio, material_reliability=problem.design.constraints.material_reliability),
         max_harmonic=problem.design.lift.max_harmonic, range_omega_rad_s=range_omegas(problem, operating_rpm),
         backoff=problem.design.solver.constraint_backoff)
 
