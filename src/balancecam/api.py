@@ -33,6 +33,7 @@ import numpy as np
 from .asbuilt import next_backoffs
 from .constraints import REGISTRY
 from .elements.tolerances import get_process
+from .errors import UserError
 from .optimize.config import BackoffConfig
 from .optimize.solve import neighbour_start
 from .output import result_dir, write_json
@@ -191,9 +192,22 @@ def _solve_for_process(problem, discrete, progress, workers, as_built, nominal: 
     return design
 
 
-def _with_process(problem, process: str):
-    """``problem`` cut by ``process`` alone (``design.tolerances.process``, no ``process_options``)."""
-    tol = dataclasses.replace(problem.design.tolerances, process=process, process_options=())
+def with_processes(problem, processes):
+    """``problem`` cut by ``processes`` (``solve --process``): one sets ``design.tolerances.process`` (and
+    clears ``process_options``), several become the ``process_options`` chosen among; none leaves it as it is.
+
+    Raises
+    ------
+    UserError
+        A process listed twice.
+    """
+    if not processes:
+        return problem
+    if len(set(processes)) != len(processes):
+        raise UserError(f"--process: {' '.join(processes)} lists a process twice")
+    tol = problem.design.tolerances
+    tol = (dataclasses.replace(tol, process=processes[0], process_options=()) if len(processes) == 1
+           else dataclasses.replace(tol, process_options=tuple(processes)))
     return problem.replace(design=dataclasses.replace(problem.design, tolerances=tol))
 
 
@@ -272,10 +286,10 @@ def _choose_process(problem, discrete, progress, workers, as_built) -> Design:
         t0 = time.perf_counter()
         reuse = None
         if lim.reliability <= 0 and nominal is not None:
-            reuse = Design(_with_process(nominal.problem, process), nominal.outcome, copy.deepcopy(nominal.record),
+            reuse = Design(with_processes(nominal.problem, (process,)), nominal.outcome, copy.deepcopy(nominal.record),
                            nominal.search)
             reuse.record.pop("as_built", None)
-        d = _solve_for_process(_with_process(problem, process), discrete, progress, workers, as_built, nominal=reuse)
+        d = _solve_for_process(with_processes(problem, (process,)), discrete, progress, workers, as_built, nominal=reuse)
         if lim.reliability <= 0 and nominal is None and d.status == "optimal":
             nominal = d
         designs.append(d)

@@ -184,10 +184,9 @@ class Hardware:
         return self.hub_holes.outer_radius_m if self.hub_holes is not None else 0.0
 
     def hub_hole_cuts_m(self, keyway_angle_rad: float = 0.0) -> list:
-        """The clearance holes as (x, y, d_h) in the cam frame [m] (:func:`balancecam.elements.plate.plate_properties`)."""
-        if self.hub_holes is None:
-            return []
-        return [(x, y, self.hub_holes.diameter_m) for x, y in self.hub_holes.centres_m(keyway_angle_rad)]
+        """The clearance holes as (x, y, d_h) in the cam frame [m] (:meth:`balancecam.elements.hub.HoleCircle.cuts_m`;
+        none without screws)."""
+        return [] if self.hub_holes is None else self.hub_holes.cuts_m(keyway_angle_rad)
 
     @property
     def hub_radius_m(self) -> float:

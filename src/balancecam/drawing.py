@@ -353,7 +353,7 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
         leader((kx, ky), f"keyway {kw:g} JS9\n× {bore_d + kd:.2f} +0.1", free_angle(math.degrees(key_angle) - 40.0))
     # the hub screws' clearance holes: circles with centre marks on a chain-line bolt circle, one callout
     if drawing.holes_mm:
-        rc = math.hypot(*drawing.holes_mm[0][:2])
+        rc = drawing.info["hub_hole_circle_radius_mm"]
         t = np.linspace(0.0, 2.0 * math.pi, 181)
         ax.plot(cx + k * rc * np.cos(t), cy + k * rc * np.sin(t), color="k", lw=thin, ls=(0, (12, 3, 2, 3)))
         for x, y, d in drawing.holes_mm:
@@ -362,12 +362,11 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
                 ax.plot([cx + k * (x - 0.7 * d * ux), cx + k * (x + 0.7 * d * ux)],
                         [cy + k * (y - 0.7 * d * uy), cy + k * (y + 0.7 * d * uy)], color="k", lw=thin)
         x, y, d = drawing.holes_mm[0]
-        n = len(drawing.holes_mm)
-        first = math.degrees(math.atan2(y, x)) - math.degrees(key_angle)
+        a = math.atan2(y, x)
         thread = drawing.info.get("hub_screw_thread") or "screw"
-        leader((x + 0.5 * d * math.cos(math.atan2(y, x)), y + 0.5 * d * math.sin(math.atan2(y, x))),
-               f"{n}× Ø{d:g} THRU ({thread})\nEQ SP, PCD Ø{2.0 * rc:g}\n{first:g}° from keyway",
-               free_angle(math.degrees(math.atan2(y, x))))
+        leader((x + 0.5 * d * math.cos(a), y + 0.5 * d * math.sin(a)),
+               f"{len(drawing.holes_mm)}× Ø{d:g} THRU ({thread})\nEQ SP, PCD Ø{2.0 * rc:g}\n"
+               f"{math.degrees(a - key_angle):g}° from keyway", free_angle(math.degrees(a)))
     # 0° mark and rotation arrow
     mx, my = P(r_out + 1.0 / k, 0.0)
     ax.text(mx + 0.5, my + 0.8, "0°", fontsize=fs(3.5), ha="left", va="bottom", fontweight="bold")
@@ -492,7 +491,7 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
                               "keyway_width": kw, "keyway_depth": kd, "thickness": t_mm,
                               "hub_holes": len(drawing.holes_mm),
                               "hub_hole_diameter": drawing.holes_mm[0][2] if drawing.holes_mm else None,
-                              "hub_hole_circle_diameter": (2.0 * math.hypot(*drawing.holes_mm[0][:2])
+                              "hub_hole_circle_diameter": (2.0 * drawing.info["hub_hole_circle_radius_mm"]
                                                            if drawing.holes_mm else None),
                               "min_convex_curvature_radius": None if feat["convex"] is None else feat["convex"][0],
                               "min_concave_curvature_radius": None if feat["concave"] is None else feat["concave"][0]},

@@ -367,9 +367,6 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     rb = 0.5 * bore_diameter
     plain = keyway_width == 0 or keyway_depth == 0
     hub_r = max(rb if plain else rb + keyway_depth, holes.outer_radius_m if holes is not None else 0.0)
-    if hub_r >= chk["base_circle_radius_m"]:
-        raise UserError(f"the hub's cut reaches {hub_r * 1e3:.2f} mm, beyond the cam's smallest radius "
-                        f"{chk['base_circle_radius_m'] * 1e3:.2f} mm")
     r_out = chk["base_circle_radius_m"] - 1.5e-3
     r_in = max(hub_r + 1.5e-3, r_out - 10e-3)
     if r_out - r_in < 1e-3:
@@ -416,8 +413,8 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     }
     check = {"lift": lift, "base_radius": base_radius, "roller_radius": roller_radius, "offset": offset,
              "gear_ratio": gear_ratio, "band": accel_band, "speed_rpm": speed_rpm}
-    holes_mm = [] if holes is None else [(x * mm, y * mm, holes.diameter_m * mm)
-                                         for x, y in holes.centres_m(math.radians(keyway_angle_deg))]
+    holes_mm = [] if holes is None else [(x * mm, y * mm, d * mm)
+                                         for x, y, d in holes.cuts_m(math.radians(keyway_angle_deg))]
     return CamDrawing(outline_mm=xy * mm, hub_mm=hub, bore_radius_mm=rb * mm, marks_mm=marks,
                       labels=labels, deviation_mm=dev * mm, tolerance_mm=fit_tol * mm, info=info, profile=prof,
                       check=check, holes_mm=holes_mm)

@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import dataclasses
 import sys
 from pathlib import Path
 
-from ..api import solve
+from ..api import solve, with_processes
 from ..elements.tolerances import PROCESSES
-from ..errors import UserError
 from ..output import check_out
 from ..problem import load_problem
 from ..report import as_built_line, conflict_rows
@@ -36,18 +34,6 @@ def register(subparsers):
                         "(design.tolerances.process_options, the rule process_choice): processes.csv, processes.png. "
                         f"One of {', '.join(PROCESSES)}")
     p.set_defaults(func=run)
-
-
-def with_processes(problem, processes):
-    """``problem`` cut by ``processes`` (``solve --process``): one sets the process, several are chosen among."""
-    if not processes:
-        return problem
-    if len(set(processes)) != len(processes):
-        raise UserError(f"--process: {' '.join(processes)} lists a process twice")
-    tol = problem.design.tolerances
-    tol = (dataclasses.replace(tol, process=processes[0], process_options=()) if len(processes) == 1
-           else dataclasses.replace(tol, process_options=tuple(processes)))
-    return problem.replace(design=dataclasses.replace(problem.design, tolerances=tol))
 
 
 def run(args) -> int:

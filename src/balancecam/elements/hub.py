@@ -426,6 +426,10 @@ class HoleCircle:
         r = self.circle_radius_m
         return [(r * math.cos(a), r * math.sin(a)) for a in self.angles_rad(keyway_angle_rad)]
 
+    def cuts_m(self, keyway_angle_rad: float = 0.0) -> list[tuple[float, float, float]]:
+        """The holes as (x, y, d_h) in the cam frame [m] (:func:`balancecam.elements.plate.plate_properties`)."""
+        return [(x, y, self.diameter_m) for x, y in self.centres_m(keyway_angle_rad)]
+
 
 def hole_circle(thread, count: int, circle_radius_m: float) -> HoleCircle:
     """The :class:`HoleCircle` of ``count`` screws of ``thread`` on a circle of ``circle_radius_m`` (ISO 273
