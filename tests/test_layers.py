@@ -13,12 +13,12 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "balancecam"
 
 #: The physics layer: engine, spring, cam, the thesis' cam construction, mechanism, dynamics,
 #: machine elements, the design model's constraint registry, the measurement-chain and
-#: variability models and the trigger-wheel chain that turns records into speed and torque
-#: (measured/).
+#: variability models, the flywheel's physics (rim, disc, hoop stress, added inertia) and the
+#: trigger-wheel chain that turns records into speed and torque (measured/).
 PHYSICS_PREFIXES = ("balancecam.engine", "balancecam.elements", "balancecam.cam", "balancecam.measured")
 PHYSICS_MODULES = {"balancecam.spring", "balancecam.construction", "balancecam.mechanism", "balancecam.dynamics",
                    "balancecam.instrument", "balancecam.variability", "balancecam.constraints",
-                   "balancecam.signals"}
+                   "balancecam.signals", "balancecam.flywheel"}
 #: What every layer may use: exceptions, the NumPy/CasADi operator shim, the config schema, file helpers.
 FOUNDATION = {"balancecam", "balancecam.errors", "balancecam._backend", "balancecam.schema", "balancecam.output"}
 CLI_PREFIXES = ("balancecam.commands", "balancecam.cli", "balancecam.__main__")

@@ -43,6 +43,13 @@ from .interrupt import worker_init
 #: Draws per task sent to a worker (progress and load balance against the pool's overhead).
 CHUNK = 25
 
+#: The engine's cycle draws come from ``default_rng([seed, ENGINE_STREAM])``, a stream apart from the parts'
+#: (``default_rng(seed)``): switching the engine's variation on leaves every part's draw as it was.
+ENGINE_STREAM = 1
+
+#: ``as_built.csv``'s column of each draw's engine cycle (IMEP over the nominal cycle's), when the engine varies.
+ENGINE_COLUMN = "engine_imep_ratio"
+
 
 @dataclasses.dataclass(frozen=True)
 class Tolerance:
@@ -206,9 +213,16 @@ def _worker_start():
 
 def _check_chunk(indices):
     job = _JOB
+    engine = job["engine"]
     out = []
     for i in indices:
-        r = check_one(job["points"], built_mechanism(job["mech"], job["dev"], i), job["limits"], job["references"])
+        mech = built_mechanism(job["mech"], job["dev"], i)
+        if engine is None:
+            r = check_one(job["points"], mech, job["limits"], job["references"])
+        else:  # the draw's own engine cycles: their stock and bare figures are simulated with them
+            cycles = engine.cycles(i)
+            r = check_one(cycles, mech, job["limits"])
+            r[ENGINE_COLUMN] = cycles[0].imep_Pa / job["points"][0].imep_Pa
         del r["evaluations"]
         out.append((i, r))
     return out
@@ -276,7 +290,7 @@ def next_backoffs(current: dict, margins: dict, reliability: float, movable) -> 
 
 
 def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int, seed: int | None = None,
-             workers: int = 2, progress: bool = True, label: str = "") -> AsBuiltResult:
+             workers: int = 2, progress: bool = True, label: str = "", engine=None) -> AsBuiltResult:
     """Check ``draws`` seeded as-built mechanisms of a design.
 
     Parameters
@@ -298,6 +312,10 @@ def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int
         Print a line every few chunks to stderr.
     label : str
         The problem's name, for the progress lines.
+    engine : balancecam.variability.EngineDraws, optional
+        The engine's cycle-to-cycle variation (``tol.engine_cov_imep``): draw
+        ``i`` is checked on ``engine.cycles(i)`` instead of ``points``. None =
+        every draw runs the nominal cycles.
 
     Returns
     -------
@@ -311,6 +329,10 @@ def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int
     t0 = time.perf_counter()
     table = tolerance_table(mech, tol, cam_teeth)
     dev = draw_deviations(table, tol, draws, seed)
+    if engine is not None:
+        table.append(Tolerance("engine_cov_imep", tol.engine_cov_imep, "-", "normal",
+                               "design.tolerances.engine_cov_imep (Heywood 1988 §9.4): one combustion draw per "
+                               "mechanism, balancecam.variability.EngineDraws"))
     nominal = check_one(points, mech, limits)
     log = (lambda msg: print(msg, file=sys.stderr, flush=True)) if progress else (lambda msg: None)
     tag = f"[{label}] " if label else ""
@@ -318,7 +340,7 @@ def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int
         f"the full check on {workers} worker(s) ...")
     chunks = [list(range(a, min(a + CHUNK, draws))) for a in range(0, draws, CHUNK)]
     results = {}
-    _JOB.update(points=points, mech=mech, dev=dev, limits=limits, references=nominal.pop("evaluations"))
+    _JOB.update(points=points, mech=mech, dev=dev, limits=limits, references=nominal.pop("evaluations"), engine=engine)
     pooled = workers > 1 and len(chunks) > 1
     try:
         with (cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
@@ -330,7 +352,13 @@ def as_built(mech: Mechanism, points, limits, tol, *, cam_teeth: int, draws: int
     finally:
         _JOB.clear()
     seconds = time.perf_counter() - t0
-    return _summarise(table, dev, results, nominal, draws, seed, tol, workers, seconds)
+    ab = _summarise(table, dev, results, nominal, draws, seed, tol, workers, seconds)
+    if engine is not None:
+        ratio = np.array([r[ENGINE_COLUMN] for r in ab.rows])
+        ab.record["engine"] = {**engine.record(), "achieved_cov_imep": float(np.std(ratio) / np.mean(ratio)),
+                               "imep_ratio_quantiles": dict(zip(("5", "50", "95"),
+                                                                (float(v) for v in np.quantile(ratio, [0.05, 0.5, 0.95]))))}
+    return ab
 
 
 def _passes(margin):
@@ -385,6 +413,8 @@ def _summarise(table, dev, results, nominal, draws, seed, tol, workers, seconds)
             if key != "profile_coefficients":
                 row[key] = float(arr[i])
         row["profile_rms_m"] = float(math.sqrt(0.5 * np.sum(dev["profile_coefficients"][i, 1:] ** 2)))
+        if ENGINE_COLUMN in r:
+            row[ENGINE_COLUMN] = r[ENGINE_COLUMN]
         rows.append(row)
     return AsBuiltResult(record, rows, margins)
 

@@ -11,14 +11,15 @@ from __future__ import annotations
 import csv
 import math
 
-from .asbuilt import as_built
+from .asbuilt import ENGINE_STREAM, as_built
 from .cam import equivalent_points
 from .flywheel import with_added_inertia
 from .flywheel_study import flywheel_record
 from .optimize.discrete import discrete_search
 from .optimize.lift import ConstructionLift
-from .optimize.solve import operating_points, solve_problem
+from .optimize.solve import operating_engines, operating_points, solve_problem
 from .record import design_record
+from .variability import engine_draws
 
 
 def solve_and_record(problem, *, progress=True, init=None, overrides=None):
@@ -167,8 +168,16 @@ def as_built_check(problem, mech, draws: int, *, flywheel_kg_m2: float = 0.0, se
     -------
     balancecam.asbuilt.AsBuiltResult
     """
-    points = [with_added_inertia(cyc, flywheel_kg_m2)
-              for _, _, cyc in operating_points(problem, problem.design.solver.verify_step_deg)]
-    return as_built(mech, points, problem.design.constraints, problem.design.tolerances,
-                    cam_teeth=problem.mechanism.gears.cam_teeth, draws=int(draws), seed=seed, workers=workers,
-                    progress=progress, label=problem.name)
+    tol = problem.design.tolerances
+    step = problem.design.solver.verify_step_deg
+    points = [with_added_inertia(cyc, flywheel_kg_m2) for _, _, cyc in operating_points(problem, step)]
+    engine = None
+    if tol.engine_cov_imep > 0:
+        engines = operating_engines(problem, step)
+        engine = engine_draws([e for _, _, e, _ in engines], tol.engine_cov_imep, int(draws),
+                              [tol.seed if seed is None else int(seed), ENGINE_STREAM],
+                              added_inertia_kg_m2=flywheel_kg_m2, base_dir=problem.base_dir,
+                              load_keys=[k for *_, k in engines])
+    return as_built(mech, points, problem.design.constraints, tol, cam_teeth=problem.mechanism.gears.cam_teeth,
+                    draws=int(draws), seed=seed, workers=workers, progress=progress, label=problem.name,
+                    engine=engine)

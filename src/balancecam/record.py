@@ -15,7 +15,7 @@ import numpy as np
 from . import __version__
 from . import spring as sp
 from ._plotting import pyplot
-from .asbuilt import CSV_COLUMNS
+from .asbuilt import CSV_COLUMNS, ENGINE_COLUMN
 from .bench import phase_sensitivity
 from .elements.tolerances import get_process
 from .errors import UserError
@@ -221,11 +221,13 @@ def write_as_built(out: Path, summary: dict, rows: list, *, plots: bool = True) 
     summary : dict
         ``design.json["as_built"]`` (:func:`balancecam.asbuilt.as_built`).
     rows : list of dict
-        The draws (:data:`balancecam.asbuilt.CSV_COLUMNS`).
+        The draws (:data:`balancecam.asbuilt.CSV_COLUMNS`, and :data:`~balancecam.asbuilt.ENGINE_COLUMN` when the
+        engine varied).
     plots : bool
     """
     out = Path(out)
-    write_rows_csv(out / "as_built.csv", rows, CSV_COLUMNS)
+    cols = CSV_COLUMNS + (ENGINE_COLUMN,) if rows and ENGINE_COLUMN in rows[0] else CSV_COLUMNS
+    write_rows_csv(out / "as_built.csv", rows, cols)
     files = ["as_built.csv"]
     if plots:
         files.append(plot_as_built(out / "as_built.png", summary, rows))

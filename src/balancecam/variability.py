@@ -34,8 +34,9 @@ import math
 import numpy as np
 
 from .dynamics import cumulative_work
-from .engine.model import run_engine
+from .engine.model import run_engine, solve_load
 from .errors import UserError
+from .flywheel import with_added_inertia
 from .instrument import measurement_chain
 
 
@@ -89,13 +90,55 @@ class VariabilitySpec:
 
 
 def _engine_with(engine, z, spec: VariabilitySpec, scale: float):
+    """The engine of one drawn cycle: its start of combustion, duration(s), form factor(s) and trapped mass.
+
+    Spark ignition (``law = "wiebe"``) moves the ignition advance, the Wiebe
+    duration and m; compression ignition moves the ignition delay, and a
+    double-Wiebe law both phases' durations and form factors. The trapped mass
+    goes through the intake pressure either way.
+    """
     c, gx = engine.combustion, engine.gas_exchange
-    comb = dataclasses.replace(
-        c, ignition_advance_deg=c.ignition_advance_deg + scale * spec.sigma_advance_deg * z[0],
-        duration_deg=max(c.duration_deg * (1 + scale * spec.sigma_duration_rel * z[1]), 5.0),
-        wiebe_m=max(c.wiebe_m * (1 + scale * spec.sigma_wiebe_m_rel * z[2]), 0.0))
+    start = scale * spec.sigma_advance_deg * z[0]
+    dur = lambda v: max(v * (1 + scale * spec.sigma_duration_rel * z[1]), 5.0)
+    form = lambda v: max(v * (1 + scale * spec.sigma_wiebe_m_rel * z[2]), 0.0)
+    if c.ignition == "compression":
+        moved = {"ignition_delay_deg": max(c.ignition_delay_deg - start, 0.0)}
+    else:
+        moved = {"ignition_advance_deg": c.ignition_advance_deg + start}
+    if c.law == "double-wiebe":
+        moved.update(premixed_duration_deg=dur(c.premixed_duration_deg), diffusion_duration_deg=dur(c.diffusion_duration_deg),
+                     premixed_wiebe_m=form(c.premixed_wiebe_m), diffusion_wiebe_m=form(c.diffusion_wiebe_m))
+    else:
+        moved.update(duration_deg=dur(c.duration_deg), wiebe_m=form(c.wiebe_m))
+    comb = dataclasses.replace(c, **moved)
     gas = dataclasses.replace(gx, intake_pressure_Pa=gx.intake_pressure_Pa * max(1 + scale * spec.sigma_mass_rel * z[3], 0.5))
     return dataclasses.replace(engine, combustion=comb, gas_exchange=gas)
+
+
+def fixed_throttle(engine, *, key: str = "engine.load"):
+    """The engine with its load target (``engine.load``) turned into the throttle or fuelling that meets it.
+
+    Cycle-to-cycle scatter happens at a fixed throttle: the governor acts over
+    many cycles (:attr:`VariabilitySpec.governor_time_s`), so a drawn cycle
+    must not have its own load solved again (that would undo its trapped-mass draw).
+    """
+    if engine.load is None:
+        return engine
+    return solve_load(engine, key=key)[0]
+
+
+def _scale_for(engine, spec: VariabilitySpec, z, base_dir=None) -> float:
+    """The multiplier on every sigma that gives ``spec.target_cov_imep`` (one probe on up to 40 draws).
+
+    The COV of IMEP is close to proportional to the sigmas for small spreads, so
+    one probe at scale 1 and a rescale give the target; callers report the COV
+    their draws achieved, not this one.
+    """
+    if spec.target_cov_imep == 0:
+        return 0.0
+    *_, im = cycle_torques(engine, z[: min(len(z), 40)], spec, 1.0, base_dir)
+    cov1 = float(np.std(im) / np.mean(im))
+    return spec.target_cov_imep / cov1 if cov1 > 0 else 0.0
 
 
 def cycle_torques(engine, z, spec: VariabilitySpec, scale: float, base_dir=None):
@@ -141,20 +184,88 @@ def draw_cycles(engine, spec: VariabilitySpec, n: int, base_dir=None):
     the achieved COV on the actual draws is reported, not assumed.
     """
     spec.check()
-    rng = np.random.default_rng(spec.seed)
-    z = rng.standard_normal((n, 4))
-    if spec.target_cov_imep == 0:
-        scale = 0.0
-    else:
-        probe = z[: min(n, 40)]
-        *_, im = cycle_torques(engine, probe, spec, 1.0, base_dir)
-        cov1 = float(np.std(im) / np.mean(im))
-        scale = spec.target_cov_imep / cov1 if cov1 > 0 else 0.0
+    engine = fixed_throttle(engine)
+    z = np.random.default_rng(spec.seed).standard_normal((n, 4))
+    scale = _scale_for(engine, spec, z, base_dir)
     T0, T1, T2, imep = cycle_torques(engine, z, spec, scale, base_dir)
     cov = float(np.std(imep) / np.mean(imep)) if scale > 0 else 0.0
     return {"T0": T0, "T1": T1, "T2": T2, "imep_Pa": imep, "cov_imep": cov, "scale": scale,
             "sigma_advance_deg": scale * spec.sigma_advance_deg, "sigma_duration_rel": scale * spec.sigma_duration_rel,
             "sigma_wiebe_m_rel": scale * spec.sigma_wiebe_m_rel, "sigma_mass_rel": scale * spec.sigma_mass_rel}
+
+
+@dataclasses.dataclass(frozen=True)
+class EngineDraws:
+    """Seeded cycle-to-cycle engine scatter for the as-built check: draw ``i`` runs its own engine cycle.
+
+    Each draw gets one combustion draw (:func:`_engine_with`, sigmas scaled to
+    the target COV of IMEP at each operating point) and runs it as a periodic
+    cycle: the mechanism is checked against the torque of that cycle repeated.
+    The multi-cycle speed, where one cycle's scatter carries into the next, is
+    :func:`multi_cycle_speed`'s, not this.
+
+    Attributes
+    ----------
+    engines : tuple of EngineConfig
+        The operating points at a fixed throttle (:func:`fixed_throttle`), on the checking grid.
+    scales : tuple of float
+        The sigma multiplier of each point (:func:`_scale_for`).
+    z : ndarray, shape (n, 4)
+        Standard normal draws (advance, duration, form factor, trapped mass), shared by the points.
+    spec : VariabilitySpec
+    added_inertia_kg_m2 : float
+        The design's flywheel change at the crank [kg m²].
+    base_dir : path-like or None
+    """
+
+    engines: tuple
+    scales: tuple
+    z: np.ndarray
+    spec: VariabilitySpec
+    added_inertia_kg_m2: float = 0.0
+    base_dir: object = None
+
+    def cycles(self, i: int) -> list:
+        """The engine cycles of draw ``i``, one per operating point."""
+        return [with_added_inertia(run_engine(_engine_with(e, self.z[i], self.spec, s), base_dir=self.base_dir),
+                                   self.added_inertia_kg_m2) for e, s in zip(self.engines, self.scales)]
+
+    def record(self) -> dict:
+        return {"target_cov_imep": self.spec.target_cov_imep, "draws": int(self.z.shape[0]),
+                "sigma_scale": [float(s) for s in self.scales],
+                "sigma_advance_deg": [s * self.spec.sigma_advance_deg for s in self.scales],
+                "sigma_duration_rel": [s * self.spec.sigma_duration_rel for s in self.scales],
+                "sigma_wiebe_m_rel": [s * self.spec.sigma_wiebe_m_rel for s in self.scales],
+                "sigma_mass_rel": [s * self.spec.sigma_mass_rel for s in self.scales],
+                "model": "each draw's engine runs one drawn combustion cycle as its periodic cycle "
+                         "(balancecam.variability.EngineDraws); Heywood (1988) §9.4 for the COV of IMEP"}
+
+
+def engine_draws(engines, target_cov_imep: float, n: int, seed, *, added_inertia_kg_m2: float = 0.0,
+                 base_dir=None, load_keys=None) -> EngineDraws:
+    """:class:`EngineDraws` for ``n`` draws at ``target_cov_imep``.
+
+    Parameters
+    ----------
+    engines : sequence of EngineConfig
+        The operating points (their load targets are turned into a fixed throttle first).
+    target_cov_imep : float
+        COV of IMEP [-] each point's sigmas are scaled to (> 0).
+    n : int
+    seed : int or sequence of int
+        Seed of the standard normal draws (:func:`numpy.random.default_rng`).
+    added_inertia_kg_m2 : float
+    base_dir : path-like, optional
+    load_keys : sequence of str, optional
+        Each point's load key, for error messages.
+    """
+    spec = VariabilitySpec(target_cov_imep=float(target_cov_imep))
+    spec.check()
+    keys = load_keys or ["engine.load"] * len(engines)
+    fixed = tuple(fixed_throttle(e, key=k) for e, k in zip(engines, keys))
+    z = np.random.default_rng(seed).standard_normal((int(n), 4))
+    scales = tuple(_scale_for(e, spec, z, base_dir) for e in fixed)
+    return EngineDraws(fixed, scales, z, spec, float(added_inertia_kg_m2), base_dir)
 
 
 def multi_cycle_speed(theta_rad, coeffs, mech_torque, inertia_kg_m2, omega_mean_rad_s, load_torque_Nm,

@@ -256,6 +256,7 @@ class TolerancesConfig:
     phase: str = param("given", choices=("given", "half_tooth"), doc="'given' = uniform over ± phase_tolerance_deg; 'half_tooth' = uniform over ± 180°/cam_teeth (meshing to the nearest tooth without marks)")
     friction_tolerance_fraction: float = param(0.25, unit="-", ge=0, lt=1, doc="Guide friction coefficients ± fraction, uniform (assumed: the tables give ranges, not values)")
     follower_mass_tolerance_fraction: float = param(0.05, unit="-", ge=0, lt=0.5, doc="Follower mass ± fraction, uniform (assumed: an estimate before the parts are weighed)")
+    engine_cov_imep: float = param(0.0, unit="-", ge=0, le=0.3, doc="The engine's cycle-to-cycle variation in the draws: COV of IMEP [-] (Heywood 1988 §9.4: a few per cent in steady running, about 0.1 where driveability suffers). Each draw runs one drawn combustion cycle (start, duration, form factor, trapped mass at a fixed throttle, balancecam.variability) at every operating point, so its checks and residual see that cycle's torque; 0 = every draw runs the nominal cycle")
 
     def check(self, path):
         seen = set()

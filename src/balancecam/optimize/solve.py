@@ -238,18 +238,19 @@ def neighbour_start(outcome) -> dict:
     return init
 
 
-def operating_points(problem, step_deg: float) -> list[tuple[str, float, object]]:
-    """The engine at each ``[[design.scenarios]]`` point (or the engine section's own point).
+def operating_engines(problem, step_deg: float) -> list[tuple[str, float, object, str]]:
+    """The engine configuration of each ``[[design.scenarios]]`` point (or the engine section's own point).
 
     Returns
     -------
-    list of (name, weight, EngineCycle)
-        Engine cycles on the verification grid ``step_deg``.
+    list of (name, weight, EngineConfig, load_key)
+        Engines on the grid ``step_deg``; ``load_key`` names the load section a
+        point's load target comes from (for error messages).
     """
     eng = dataclasses.replace(problem.engine, crank_step_deg=step_deg)
     scenarios = problem.design.scenarios if problem.design is not None else ()
     if not scenarios:
-        return [(f"{eng.speed_rpm:g} rpm", 1.0, run_engine(eng, base_dir=problem.base_dir))]
+        return [(f"{eng.speed_rpm:g} rpm", 1.0, eng, "engine.load")]
     out = []
     for i, sc in enumerate(scenarios):
         if eng.source == "csv" and abs(sc.speed_rpm - eng.speed_rpm) > 1e-9:
@@ -265,9 +266,20 @@ def operating_points(problem, step_deg: float) -> list[tuple[str, float, object]
             cfg = dataclasses.replace(cfg, combustion=dataclasses.replace(cfg.combustion,
                                                                           ignition_advance_deg=sc.ignition_advance_deg))
         key = f"design.scenarios[{i}].load" if sc.load is not None else "engine.load"
-        out.append((sc.name or f"{sc.speed_rpm:g} rpm", sc.weight, run_engine(cfg, base_dir=problem.base_dir,
-                                                                             load_key=key)))
+        out.append((sc.name or f"{sc.speed_rpm:g} rpm", sc.weight, cfg, key))
     return out
+
+
+def operating_points(problem, step_deg: float) -> list[tuple[str, float, object]]:
+    """The engine at each ``[[design.scenarios]]`` point (or the engine section's own point).
+
+    Returns
+    -------
+    list of (name, weight, EngineCycle)
+        Engine cycles on the verification grid ``step_deg`` (:func:`operating_engines`, run).
+    """
+    return [(name, w, run_engine(cfg, base_dir=problem.base_dir, load_key=key))
+            for name, w, cfg, key in operating_engines(problem, step_deg)]
 
 
 def phase_errors(problem, gear_ratio: float) -> np.ndarray:
