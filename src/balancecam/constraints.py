@@ -483,7 +483,9 @@ def state_quantities(geo: dict, omega, *, params, hw: Hardware, rate_N_per_m, pr
     q["shaft_load_N"] = q["contact_normal_high_N"] + smooth_abs(Wt, 1e-3) / math.cos(hw.gear_pressure_angle_rad)
     q["shaft_moment_Nm"] = q["shaft_load_N"] * hw.shaft_moment_factor
     q["sliding_speed_m_s"] = omega * s_t
-    q["shaking_force_N"] = (params.follower_mass_kg + 0.5 * spring_mass_kg) * omega * omega * s_tt
+    # the frame feels the follower and end coils whole and the active coils' centre of mass at half the lift:
+    # (m_eff − m_s/3 + m_s/2), m_eff = follower + end coils + m_s/3 (mechanism.follower_effective_mass)
+    q["shaking_force_N"] = (mass_kg + spring_mass_kg / 6.0) * omega * omega * s_tt
     q["unbalance_force_N"] = unbalance_kg_m * omega_cam * omega_cam
     q["gear_power_W"] = torque * omega
     return q

@@ -22,7 +22,7 @@ from . import constraints as cons_
 from . import spring as sp
 from .constraints import Hardware, hardware_from_config
 from .dynamics import periodic_speed, speed_metrics, torque_metrics
-from .elements import bearings, hub, plate as plate_el, rattle, surge
+from .elements import bearings, follower as follower_parts, hub, plate as plate_el, rattle, surge
 from .mechanism import crank_derivatives, follower_effective_mass, follower_forces, mechanism_torque
 
 LiftLaw = Callable[[np.ndarray], tuple]
@@ -49,6 +49,9 @@ class Mechanism:
         Spring force at zero lift [N].
     follower_mass_kg : float
         Moving follower mass without the spring [kg].
+    follower_end_coils : float
+        Spring coils riding on the moving seat beyond the active ones (``mechanism.follower.mass_from = "parts"``;
+        0 when the follower mass is an assumed figure) [-].
     guide_spacing_m, guide_overhang_m, mu_bushing, mu_guide : float
         Follower guides (thesis Fig. 85, Eq. 112–115).
     added_inertia_kg_m2 : float
@@ -82,6 +85,7 @@ class Mechanism:
     smoothing_window_deg: float = 0.0
     peened: bool = False
     max_harmonic: int = 0
+    follower_end_coils: float = 0.0
 
     @property
     def spring_mass_kg(self) -> float:
@@ -90,9 +94,16 @@ class Mechanism:
                                   self.spring.active_coils, m.density_kg_m3))
 
     @property
+    def end_coil_mass_kg(self) -> float:
+        """The spring's end coils that ride on the moving seat [kg]."""
+        m = self.spring.material_data
+        return float(sp.wire_mass(self.spring.wire_diameter_m, self.spring.mean_diameter_m,
+                                  self.follower_end_coils, m.density_kg_m3))
+
+    @property
     def effective_mass_kg(self) -> float:
-        """Follower plus a third of the active spring mass [kg]."""
-        return follower_effective_mass(self.follower_mass_kg, self.spring_mass_kg)
+        """Follower, the moving end coils and a third of the active spring mass [kg]."""
+        return follower_effective_mass(self.follower_mass_kg, self.spring_mass_kg, self.end_coil_mass_kg)
 
     def lift_on_crank(self, theta_rad):
         """Lift and its crank-angle derivatives at crank angles θ: (s, s_θ, s_θθ)."""
@@ -134,6 +145,56 @@ def gear_inertia(mech_cfg, gear_ratio: float) -> float:
     return mech_cfg.inertia.crank_side_kg_m2 + mech_cfg.inertia.cam_side_kg_m2 / gear_ratio**2
 
 
+@dataclasses.dataclass(frozen=True)
+class FollowerMass:
+    """The follower's moving mass as the model takes it (:func:`follower_mass_of`).
+
+    Attributes
+    ----------
+    mass_kg : float
+        The follower's own moving parts [kg] (without the spring).
+    end_coils : float
+        Spring coils riding on the moving seat, counted apart because they follow the designed spring [-].
+    basis : str
+        ``"assumed"`` (``mechanism.follower.mass_kg``) or ``"parts"`` (``[mechanism.follower.parts]``).
+    parts_kg : dict or None
+        Part → mass [kg] (rod, seat, fork, pin, roller) for ``"parts"``.
+    assumed : tuple of str
+        What the parts' sum assumed (:func:`balancecam.elements.follower.follower_mass_breakdown`).
+    """
+
+    mass_kg: float
+    end_coils: float
+    basis: str
+    parts_kg: dict | None = None
+    assumed: tuple = ()
+
+
+def follower_mass_of(mech_cfg) -> FollowerMass:
+    """The follower's moving mass from ``[mechanism.follower]``: the assumed ``mass_kg`` or the sum of its parts.
+
+    With ``mass_from = "parts"`` the rod (``rod_diameter_m`` × ``parts.rod_length_m``), seat, fork, pin and the
+    roller's catalogue mass (``[mechanism.roller] bearing``) are summed by
+    :func:`balancecam.elements.follower.follower_mass_breakdown`; the spring's ``parts.moving_end_coils`` are
+    not in ``mass_kg``, because they follow the wire and coil diameter the NLP designs
+    (:attr:`Mechanism.end_coil_mass_kg`, the NLP's spring mass).
+    """
+    f = mech_cfg.follower
+    if f.mass_from != "parts":
+        return FollowerMass(float(f.mass_kg), 0.0, "assumed")
+    p = f.parts
+    b = follower_parts.follower_mass_breakdown(
+        rod_diameter_m=f.rod_diameter_m, rod_length_m=p.rod_length_m, roller=mech_cfg.roller.bearing,
+        seat_outer_diameter_m=p.seat_outer_diameter_m, seat_inner_diameter_m=p.seat_inner_diameter_m,
+        seat_thickness_m=p.seat_thickness_m, rod_material=p.material, seat_material=p.material,
+        fork_mass_kg=p.fork_mass_kg or None, fork_block_m=tuple(p.fork_block_m) or None, fork_material=p.material,
+        pin_diameter_m=p.pin_diameter_m or None, pin_length_m=p.pin_length_m or None, pin_material=p.material,
+        roller_fill_factor=p.roller_fill_factor)
+    parts = {k: float(v) for k, v in b["mass_kg"].items() if k != "end_coil"}
+    return FollowerMass(float(sum(parts.values())), float(p.moving_end_coils), "parts", parts,
+                        tuple(a for a in b["assumed"] if "end coil" not in a))
+
+
 def spring_geometry(spring_cfg, **override) -> sp.SpringGeometry:
     vals = dict(material=spring_cfg.material, ends=spring_cfg.ends, wire_diameter_m=spring_cfg.wire_diameter_m,
                 mean_diameter_m=spring_cfg.mean_diameter_m, active_coils=spring_cfg.active_coils,
@@ -150,6 +211,7 @@ def mechanism_from_problem(problem, lift: LiftLaw, *, gear_ratio: float, smoothi
     spring geometry keys (``wire_diameter_m`` ...).
     """
     m = problem.mechanism
+    fm = follower_mass_of(m)
     geo_keys = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m")
     geo = spring_geometry(m.spring, **{k: override[k] for k in geo_keys if k in override})
     rate = override.get("rate_N_per_m") or (m.spring.rate_N_per_m if m.spring.rate_N_per_m > 0
@@ -159,7 +221,8 @@ def mechanism_from_problem(problem, lift: LiftLaw, *, gear_ratio: float, smoothi
                      roller_radius_m=m.cam.roller_radius_m, offset_m=m.cam.offset_m, gear_ratio=gear_ratio,
                      phase_rad=math.radians(m.cam.phase_deg), spring=geo, rate_N_per_m=float(rate),
                      preload_N=float(override.get("preload_N", m.spring.preload_N)),
-                     follower_mass_kg=m.follower.mass_kg, guide_spacing_m=m.follower.guide_spacing_m,
+                     follower_mass_kg=fm.mass_kg, follower_end_coils=fm.end_coils,
+                     guide_spacing_m=m.follower.guide_spacing_m,
                      guide_overhang_m=m.follower.guide_overhang_m, mu_bushing=m.follower.friction_bushing,
                      mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
                      hardware=hardware_from_config(m, gear_ratio, plate_thickness_m=plate_thickness_m,
@@ -469,6 +532,7 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True, reference
                "min_concave_curvature_radius_m": geo["min_concave_surface_curvature_radius_m"],
                "undercut": geo["undercut"], "smoothing_window_deg": mech.smoothing_window_deg,
                "max_harmonic": H, "follower_mass_kg": mech.follower_mass_kg,
+               **({"follower_end_coil_mass_kg": mech.end_coil_mass_kg} if mech.follower_end_coils else {}),
                "effective_follower_mass_kg": mech.effective_mass_kg,
                "added_inertia_kg_m2": crank_added_inertia(mech, plate),
                "plate_thickness_m": hw.plate_thickness_m, "plate_material": hw.cam_material.key,

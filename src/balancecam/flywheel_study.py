@@ -32,7 +32,7 @@ from . import flywheel as fw
 from . import spring as sp
 from . import transients as tr
 from ._plotting import pyplot
-from .design import crank_added_inertia, plate_of
+from .design import crank_added_inertia, follower_mass_of, plate_of
 from .dynamics import periodic_speed
 from .engine.model import rotating_inertia
 
@@ -83,7 +83,7 @@ def fixed_parts_mass(problem) -> dict:
     Parameters
     ----------
     problem : balancecam.problem.Problem
-        Its ``[mechanism]`` (follower mass, gears, cam bore, ``[mechanism.housing]``).
+        Its ``[mechanism]`` (follower mass, assumed or by its parts, gears, cam bore, ``[mechanism.housing]``).
 
     Returns
     -------
@@ -96,7 +96,7 @@ def fixed_parts_mass(problem) -> dict:
     m = problem.mechanism
     g, h = m.gears, m.housing
     cam_bore = h.cam_gear_bore_m or m.cam.bore_diameter_m
-    parts = {"follower_kg": m.follower.mass_kg,
+    parts = {"follower_kg": follower_mass_of(m).mass_kg,
              "crank_gear_kg": fw.gear_blank(g.module_m, g.crank_teeth, g.face_width_m, h.crank_gear_bore_m)["mass_kg"],
              "cam_gear_kg": fw.gear_blank(g.module_m, g.cam_teeth, g.face_width_m, cam_bore)["mass_kg"],
              "camshaft_kg": fw.shaft_mass(m.cam.bore_diameter_m, h.camshaft_length_m),

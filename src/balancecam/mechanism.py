@@ -61,15 +61,26 @@ def spring_force(s, rate_N_per_m, preload_N):
     return rate_N_per_m * s + preload_N
 
 
-def follower_effective_mass(follower_mass_kg, spring_mass_kg):
-    """Follower mass plus one third of the spring's active mass [kg].
+def follower_effective_mass(follower_mass_kg, spring_mass_kg, end_coil_mass_kg=0.0):
+    """Follower mass, the spring's moving end coils and one third of its active mass [kg].
+
+    Parameters
+    ----------
+    follower_mass_kg : float
+        The follower's own moving parts [kg].
+    spring_mass_kg : float or casadi.SX
+        The spring's active coils [kg].
+    end_coil_mass_kg : float or casadi.SX
+        Inactive coils that ride on the moving seat [kg] (0 when the follower
+        mass is an assumed figure that includes them).
 
     Notes
     -----
     The classic Rayleigh correction: a uniformly stretched spring whose one end
-    moves with the follower has kinetic energy ½ (m_spring / 3) v².
+    moves with the follower has kinetic energy ½ (m_spring / 3) v²; an end coil
+    on the moving seat moves with the follower, whole.
     """
-    return follower_mass_kg + spring_mass_kg / 3.0
+    return follower_mass_kg + end_coil_mass_kg + spring_mass_kg / 3.0
 
 
 def tan_pressure_angle(s, s_theta, base_radius_m, gear_ratio, offset_m=0.0):

@@ -12,6 +12,7 @@ from .errors import ProblemError
 from .elements.bearings import get_roller, get_shaft_bearing
 from .elements.shaft import get_notch_factor
 from .elements.contact import CONTACT_LIFE_CURVES, get_cam_material
+from .elements.follower import ROD_MATERIALS as FOLLOWER_MATERIALS
 from .elements.gears import get_gear_material
 from .elements.guides import get_bushing_material
 from .elements.hub import METRIC_THREADS, PROPERTY_CLASSES, TIGHTENING_FACTORS, hole_circle, hole_circle_conflict
@@ -69,8 +70,32 @@ class CamConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class FollowerPartsConfig:
+    """The follower's parts (``mechanism.follower.mass_from = "parts"``): balancecam.elements.follower.follower_mass_breakdown."""
+    rod_length_m: float = param(0.0, unit="m", ge=0, doc="Guided rod length, a solid cylinder of mechanism.follower.rod_diameter_m (required with mass_from = 'parts')")
+    seat_outer_diameter_m: float = param(0.0, unit="m", ge=0, doc="Spring seat outer diameter, a flat annulus at the rod's far end (required with mass_from = 'parts')")
+    seat_inner_diameter_m: float = param(0.0, unit="m", ge=0, doc="Spring seat inner diameter (0 = a solid disc)")
+    seat_thickness_m: float = param(0.0, unit="m", ge=0, doc="Spring seat thickness (required with mass_from = 'parts')")
+    fork_mass_kg: float = param(0.0, unit="kg", ge=0, doc="The fork (clevis) as a declared mass, weighed or from CAD; 0 = the fork_block_m block")
+    fork_block_m: list[float] = param((), unit="m", doc="The fork as a solid block (width along the pin, depth, height along the follower axis) [m]: an upper bound, a clevis has a slot; used when fork_mass_kg = 0")
+    pin_diameter_m: float = param(0.0, unit="m", ge=0, doc="Roller pin diameter (0 = the roller's bore)")
+    pin_length_m: float = param(0.0, unit="m", ge=0, doc="Roller pin length (0 = the fork block's width, or three roller widths with a declared fork mass)")
+    material: str = param("c45", doc="Density of rod, seat, fork and pin (balancecam.elements.follower.ROD_MATERIALS key)")
+    moving_end_coils: float = param(1.0, unit="-", ge=0, le=3, doc="Inactive spring coils that ride on the seat (1 for squared or squared-and-ground ends, Shigley Table 10-1): moving mass that follows the designed wire and coil diameter")
+    roller_fill_factor: float = param(1.0, unit="-", gt=0, le=1, doc="Steel fraction of the roller's solid ring D x d x B, used only where the catalogue gives no mass (1 = upper bound)")
+
+    def check(self, path):
+        if self.material not in FOLLOWER_MATERIALS:
+            raise ProblemError(f"{path}.material", f"unknown {self.material!r}; allowed: {', '.join(sorted(FOLLOWER_MATERIALS))}")
+        if self.fork_block_m and len(self.fork_block_m) != 3:
+            raise ProblemError(f"{path}.fork_block_m", f"must be (width, depth, height) in m, got {list(self.fork_block_m)!r}")
+
+
+@dataclasses.dataclass(frozen=True)
 class FollowerConfig:
-    mass_kg: float = param(0.12, unit="kg", ge=0, doc="Moving follower mass (rod, roller, adjuster); a third of the spring's active mass is added")
+    mass_kg: float = param(0.12, unit="kg", ge=0, doc="Moving follower mass (rod, roller, adjuster) when mass_from = 'mass_kg' (an assumed mass; the report says so); a third of the spring's active mass is added")
+    mass_from: str = param("mass_kg", choices=("mass_kg", "parts"), doc="Where the follower's moving mass comes from: 'mass_kg' = the assumed mass_kg; 'parts' = the parts of [mechanism.follower.parts] (rod, seat, fork, pin, the roller's catalogue mass) plus the spring's moving end coils, which follow the designed spring in the NLP and the check")
+    parts: FollowerPartsConfig = section(FollowerPartsConfig, doc="The follower's parts, for mass_from = 'parts'.")
     guide_spacing_m: float = param(0.08, unit="m", gt=0, doc="Distance b between supports A and B (Fig. 85)")
     guide_overhang_m: float = param(0.03, unit="m", ge=0, doc="Distance a from support A to the roller centre at zero lift (assumed; not given by the thesis)")
     friction_bushing: float = param(0.03, unit="-", ge=0, lt=1, doc="μ_A, follower on the nylon bushing (Eq. 114)")
@@ -87,6 +112,15 @@ class FollowerConfig:
 
     def check(self, path):
         _lookup(get_rod_material, self.rod_material, f"{path}.rod_material")
+        if self.mass_from == "parts":
+            for key in ("rod_length_m", "seat_outer_diameter_m", "seat_thickness_m"):
+                if getattr(self.parts, key) <= 0:
+                    raise ProblemError(f"{path}.parts.{key}", "must be > 0 with mass_from = 'parts'")
+            if self.parts.seat_inner_diameter_m >= self.parts.seat_outer_diameter_m:
+                raise ProblemError(f"{path}.parts.seat_inner_diameter_m",
+                                   f"must be below seat_outer_diameter_m ({self.parts.seat_outer_diameter_m:g} m)")
+            if (self.parts.fork_mass_kg > 0) == bool(self.parts.fork_block_m):
+                raise ProblemError(f"{path}.parts.fork_mass_kg", "give exactly one of fork_mass_kg (> 0) and fork_block_m")
         _lookup(get_bushing_material, self.support_a_material, f"{path}.support_a_material")
         _lookup(get_bushing_material, self.support_b_material, f"{path}.support_b_material")
 

@@ -17,6 +17,7 @@ from . import spring as sp
 from ._plotting import pyplot
 from .asbuilt import CSV_COLUMNS, ENGINE_COLUMN
 from .bench import phase_sensitivity
+from .design import follower_mass_of
 from .elements.tolerances import get_process
 from .errors import UserError
 from .export import export_cam, write_cam_png
@@ -78,7 +79,8 @@ def design_record(problem, mech, ev, *, status, kind, solver=None, lower_bound=N
         "cam": {**ev.cam, "bore_diameter_m": problem.mechanism.cam.bore_diameter_m,
                 "keyway_width_m": problem.mechanism.cam.keyway_width_m,
                 "keyway_depth_m": problem.mechanism.cam.keyway_depth_m,
-                "plate_chamfer_m": problem.mechanism.cam.plate_chamfer_m, **hub_holes_record(mech.hardware.hub_holes)},
+                "plate_chamfer_m": problem.mechanism.cam.plate_chamfer_m, **hub_holes_record(mech.hardware.hub_holes),
+                **follower_record(problem.mechanism)},
         "engine": {"speed_rpm": eng.speed_rpm, "inertia_kg_m2": ev.metrics.get("engine_inertia_kg_m2"),
                    "torque_source": eng.source, "cycle": eng.cycle,
                    "torque_csv": getattr(eng, "torque_csv", None) if eng.source == "csv" else None},
@@ -91,6 +93,15 @@ def design_record(problem, mech, ev, *, status, kind, solver=None, lower_bound=N
     if extra:
         record.update(extra)
     return record
+
+
+def follower_record(mech_cfg) -> dict:
+    """Where the follower's mass came from, for ``design.json["cam"]`` (:func:`balancecam.design.follower_mass_of`)."""
+    fm = follower_mass_of(mech_cfg)
+    if fm.basis != "parts":
+        return {"follower_mass_basis": "assumed (mechanism.follower.mass_kg)"}
+    return {"follower_mass_basis": "its parts ([mechanism.follower.parts])", "follower_parts_kg": fm.parts_kg,
+            "follower_end_coils": fm.end_coils, "follower_parts_assumed": list(fm.assumed)}
 
 
 def hub_holes_record(holes) -> dict:

@@ -65,13 +65,16 @@ CAM_ROWS = (
     ("min_concave_curvature_radius_m", "min concave surface curvature radius", 1e3, "mm"),
     ("max_harmonic", "highest lift harmonic", 1.0, "-"),
     ("plate_material", "plate material", None, ""), ("plate_thickness_m", "plate thickness", 1e3, "mm"),
-    ("plate_mass_kg", "plate mass", 1e3, "g"), ("plate_inertia_kg_m2", "plate inertia about the bore", 1e6, "g m²"),
+    ("plate_mass_kg", "plate mass", 1e3, "g"), ("plate_inertia_kg_m2", "plate inertia about the bore", 1.0, "kg m²"),
     ("plate_unbalance_kg_m", "plate unbalance m e", 1e6, "g mm"),
     ("undercut", "undercut", None, ""), ("smoothing_window_deg", "smoothing window", 1.0, "deg crank"),
     ("bore_diameter_m", "bore", 1e3, "mm"), ("keyway_width_m", "keyway width", 1e3, "mm"),
     ("keyway_depth_m", "keyway depth", 1e3, "mm"),
-    ("effective_follower_mass_kg", "follower + spring/3 mass", 1e3, "g"),
-    ("added_inertia_kg_m2", "added inertia (at the crank)", 1e6, "g m²"),
+    ("follower_mass_kg", "follower mass (its moving parts)", 1e3, "g"),
+    ("follower_mass_basis", "follower mass from", None, ""),
+    ("follower_end_coil_mass_kg", "spring end coils on the moving seat", 1e3, "g"),
+    ("effective_follower_mass_kg", "follower + end coils + spring/3 mass", 1e3, "g"),
+    ("added_inertia_kg_m2", "added inertia (at the crank)", 1.0, "kg m²"),
 )
 METRIC_ROWS = (
     ("velocity_std_rad_s", "crank-speed std", "rad/s"),
@@ -475,6 +478,16 @@ def report_blocks(record: dict, folder: Path) -> list:
     cam = r.get("cam", {})
     blocks.append(_table(("item", "value", "unit"),
                          [(lab, _fmt(cam.get(k), sc), u) for k, lab, sc, u in CAM_ROWS if k in cam]))
+    if cam.get("follower_parts_kg"):
+        parts = ", ".join(f"{k} {_fmt(v, 1e3, 3)} g" for k, v in cam["follower_parts_kg"].items())
+        blocks.append(("p", f"The follower's mass is the sum of its parts ({parts}), plus "
+                            f"{_fmt(cam.get('follower_end_coils'))} end coil(s) of the designed spring "
+                            f"({_fmt(cam.get('follower_end_coil_mass_kg'), 1e3, 3)} g) riding on the seat. "
+                            + " ".join(f"Assumed: {a}." for a in cam.get("follower_parts_assumed", []))))
+    elif cam.get("follower_mass_basis", "").startswith("assumed"):
+        blocks.append(("p", f"The follower's mass, {_fmt(cam.get('follower_mass_kg'), 1e3, 3)} g, is the problem's "
+                            "assumed `mechanism.follower.mass_kg`, not a sum of parts; weigh the follower, or declare "
+                            "`[mechanism.follower.parts]` with `mass_from = \"parts\"` (docs/machine-elements.md)."))
     if (folder / "cam.png").is_file():
         blocks.append(("img", "cam.png", "the cam surface coloured by |pressure angle|, with the pitch curve, the base "
                                          "circle, the bore and keyway and the 0° mark"))

@@ -106,7 +106,8 @@ class Envelope:
     phase_rad : float
         Cam mounting phase: cam angle at crank 0 [rad] (``mechanism.cam.phase_deg``).
     follower_mass_kg : float
-        Follower and roller mass [kg] (``mechanism.follower.mass_kg``).
+        Follower and roller mass [kg] (``mechanism.follower.mass_kg``, or its parts:
+        :func:`balancecam.design.follower_mass_of`).
     guide_spacing_m, guide_overhang_m : float
         Support spacing b and roller overhang a0 at zero lift [m] (``mechanism.follower``).
     mu_bushing, mu_guide : float
@@ -132,6 +133,9 @@ class Envelope:
         Crank speeds at both ends of the speed range, where every load is held [rad/s].
     backoff : float
         Solver back-off fraction on top of ``limits.limit_margin`` [-].
+    follower_end_coils : float
+        Spring coils riding on the moving seat, whose mass follows d and D [-]
+        (``mechanism.follower.parts.moving_end_coils`` with ``mass_from = "parts"``, else 0).
     """
 
     roller_radius_m: float
@@ -154,6 +158,7 @@ class Envelope:
     max_harmonic: int
     range_omega_rad_s: tuple
     backoff: float
+    follower_end_coils: float = 0.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -202,8 +207,9 @@ def spring_quantities(x, env: Envelope, nominal_d: float):
     d, D, Na = x["wire_diameter_m"], x["mean_diameter_m"], x["active_coils"]
     k = env.rate_override_N_per_m if env.rate_override_N_per_m > 0 else sp.rate(d, D, Na, mat.shear_modulus_Pa)
     m_spring = sp.wire_mass(d, D, Na, mat.density_kg_m3)
+    m_end = sp.wire_mass(d, D, env.follower_end_coils, mat.density_kg_m3)
     strengths = sp.material_strengths(d, mat, nominal_diameter_m=nominal_d)
-    return {"rate": k, "spring_mass": m_spring, "mass": follower_effective_mass(env.follower_mass_kg, m_spring),
+    return {"rate": k, "spring_mass": m_spring, "mass": follower_effective_mass(env.follower_mass_kg, m_spring, m_end),
             "material": mat, **strengths}
 
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import spring as sp
 from ..constraints import BY_NAME, hardware_from_config
-from ..design import Mechanism, evaluate, gear_inertia, mechanism_from_problem
+from ..design import Mechanism, evaluate, follower_mass_of, gear_inertia, mechanism_from_problem
 from ..dynamics import periodic_speed
 from ..engine.model import run_engine
 from ..errors import UserError
@@ -119,11 +119,12 @@ def range_omegas(problem, operating_rpm) -> tuple:
 def envelope(problem, gear_ratio: float, operating_rpm=None) -> Envelope:
     """The NLP's fixed parameters and limits from the problem's ``[mechanism]`` and ``[design]``."""
     m = problem.mechanism
+    fm = follower_mass_of(m)
     if operating_rpm is None:
         operating_rpm = [sc.speed_rpm for sc in problem.design.scenarios] or [problem.engine.speed_rpm]
     return Envelope(
         roller_radius_m=m.cam.roller_radius_m, offset_m=m.cam.offset_m, phase_rad=math.radians(m.cam.phase_deg),
-        follower_mass_kg=m.follower.mass_kg, guide_spacing_m=m.follower.guide_spacing_m,
+        follower_mass_kg=fm.mass_kg, follower_end_coils=fm.end_coils, guide_spacing_m=m.follower.guide_spacing_m,
         guide_overhang_m=m.follower.guide_overhang_m, mu_bushing=m.follower.friction_bushing,
         mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
         material=m.spring.material, ends=m.spring.ends, end_support=m.spring.end_condition,
@@ -193,8 +194,9 @@ def _bound(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSe
     kappa_max = float(guide_friction_factor(settings.lift_lower_m, env.guide_spacing_m, env.guide_overhang_m,
                                             env.mu_bushing, env.mu_guide))
     d, D, Na = v["wire_diameter_m"].upper, v["mean_diameter_m"].upper, v["active_coils"].upper
-    m_max = follower_effective_mass(env.follower_mass_kg,
-                                    float(sp.wire_mass(d, D, Na, sp.get_material(env.material).density_kg_m3)))
+    rho = sp.get_material(env.material).density_kg_m3
+    m_max = follower_effective_mass(env.follower_mass_kg, float(sp.wire_mass(d, D, Na, rho)),
+                                    float(sp.wire_mass(d, D, env.follower_end_coils, rho)))
     k_cap = 0.5 * m_max * (omega_max * tmax * r_max / g) ** 2
     I = engine.inertia_kg_m2 + env.added_inertia_kg_m2
     return convex_bound(engine.theta_rad, engine.torque(engine.omega_mean_rad_s), I, omega_max,
