@@ -161,19 +161,19 @@ def test_numpy_and_casadi_quantities_agree(solved):
             f = ca.Function("q", [sym[nm] for nm in names], exprs)
             vals = f(*[v[nm] for nm in names])
             vals = vals if isinstance(vals, (list, tuple)) else [vals]
-            done = _compare(num, vals, keys, skip=("contact_length_m", "contact_pressure_sq_Pa2"))
+            done = _compare(num, vals, keys, skip=("contact_length_m", "contact_pressure_pow"))
             assert len(done) >= (8 if num is geo_n else 25), done
         # the contact length: the documented smooth minimum, and the pressure through it
         # the roller's flat between its chamfers (6201: 10 - 2 x 0.6 = 8.8 mm), a sharp plate edge
         t, wdt = v["t"] - 2 * hw.plate_chamfer_m, hw.roller.width_m - 2 * hw.roller.chamfer_m
         L_smooth = 0.5 * (t + wdt - math.sqrt((t - wdt) ** 2 + 1e-8))
-        f = ca.Function("L", [sym[nm] for nm in names], [ca.SX(st_s["contact_length_m"]), st_s["contact_pressure_sq_Pa2"]])
+        f = ca.Function("L", [sym[nm] for nm in names], [ca.SX(st_s["contact_length_m"]), st_s["contact_pressure_pow"]])
         L_sym, p2_sym = f(*[v[nm] for nm in names])
         assert float(L_sym) == pytest.approx(L_smooth, rel=1e-12)
         assert st_n["contact_length_m"] == pytest.approx(min(t, wdt), rel=1e-15)
         assert float(L_sym) <= min(t, wdt)      # the NLP's length is never longer: its stress never lower
         np.testing.assert_allclose(np.asarray(p2_sym).ravel() * float(L_sym) / min(t, wdt),
-                                   np.asarray(st_n["contact_pressure_sq_Pa2"]).ravel(), rtol=1e-10, atol=0.0)
+                                   np.asarray(st_n["contact_pressure_pow"]).ravel(), rtol=1e-10, atol=0.0)
 
     # design quantities: spring scalars (d, D, Na, L0, P, k symbolic)
     dnames = ("d", "D", "Na", "L0", "P", "k", "smin", "smax")

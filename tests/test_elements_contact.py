@@ -311,3 +311,19 @@ def test_life_factor_errors():
         c.contact_life_factor(1e8, "agma_2001_lower", reference_cycles=0.0)
     for key, curve in c.CONTACT_LIFE_CURVES.items():
         assert curve.key == key and curve.source and curve.segments[0][0] == 0.0
+
+
+def test_point_pressure_cubed_is_the_cube_of_the_peak_pressure_on_both_backends():
+    # p_max³ = 3 W E'² / (32 π k 𝓔² R²) is hertz_elliptical_contact's p_max = 6W/(π D_x D_y) cubed: algebra, so
+    # round-off only; and linear in W (negative W: negative, so 1 − p³/L³ stays smooth through 0 in the NLP)
+    import casadi as ca
+    e_star = c.effective_modulus(210e9, 0.3, 210e9, 0.3)
+    for n, kappa in ((1664.0, 1 / 0.060), (300.0, -1 / 0.08), (5.0, 0.0)):
+        cubed = c.hertz_point_pressure_cubed(n, kappa, 0.016, 0.5, e_star)
+        assert cubed ** (1 / 3) == pytest.approx(c.hertz_point_pressure(n, kappa, 0.016, 0.5, e_star), rel=1e-12)
+    assert c.hertz_point_pressure_cubed(-100.0, 10.0, 0.016, 0.5, e_star) == pytest.approx(
+        -c.hertz_point_pressure_cubed(100.0, 10.0, 0.016, 0.5, e_star), rel=1e-15)
+    w, kp = ca.SX.sym("w"), ca.SX.sym("kp")
+    f = ca.Function("p3", [w, kp], [c.hertz_point_pressure_cubed(w, kp, 0.016, 0.5, e_star)])
+    assert float(f(1664.0, 1 / 0.060)) == pytest.approx(
+        c.hertz_point_pressure_cubed(1664.0, 1 / 0.060, 0.016, 0.5, e_star), rel=1e-12)

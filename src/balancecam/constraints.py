@@ -370,6 +370,11 @@ def geometry_quantities(s, s_phi, s_phi2, *, base_radius_m, roller_radius_m, off
             "roller_radius_m": roller_radius_m, "offset_m": offset_m}
 
 
+def contact_pressure(q: dict):
+    """Peak Hertz pressure roller/cam [Pa] from :func:`state_quantities`' ``contact_pressure_pow`` (NumPy)."""
+    return np.maximum(q["contact_pressure_pow"], 0.0) ** (1.0 / q["contact_pressure_exponent"])
+
+
 def state_quantities(geo: dict, omega, *, params, hw: Hardware, rate_N_per_m, preload_N, mass_kg,
                      base_radius_m, spring_mass_kg, plate_thickness_m, unbalance_kg_m=0.0, friction=True,
                      coil_end_excess_N=0.0, coil_end_bound_N=0.0):
@@ -411,7 +416,8 @@ def state_quantities(geo: dict, omega, *, params, hw: Hardware, rate_N_per_m, pr
         The forces of :func:`balancecam.mechanism.follower_forces`, and
         ``torque_Nm`` (mechanism torque on the crank, Eq. 102–104 by virtual
         work), ``cam_torque_Nm`` (g·T, energy across the gears),
-        ``contact_pressure_sq_Pa2`` (Hertz p_max², Johnson Eq. 4.45, with
+        ``contact_pressure_pow`` (Hertz p_max to ``contact_pressure_exponent``: 2 for the line contact of
+        Johnson Eq. 4.45, 3 for a crowned roller's ellipse, :func:`contact_pressure`; the line contact with
         1/R′ = 1/ρ_s + 1/R_r, :func:`balancecam.elements.contact.relative_radius`),
         ``contact_length_m`` (the straight line min(B − 2 r_s, t − 2 c),
         :meth:`Hardware.contact_length`), ``contact_axial_low_N`` and
@@ -452,9 +458,16 @@ def state_quantities(geo: dict, omega, *, params, hw: Hardware, rate_N_per_m, pr
     q["contact_pushed_low_N"] = pushed - coil_end_bound_N
     q["contact_axial_low_N"] = contact_forces(q["contact_pushed_low_N"], den, f["tan_psi"])[0]
     q["contact_normal_high_N"] = contact_forces(pushed + coil_end_bound_N, den, f["tan_psi"])[1]
-    # p_max² = N E* / (π L R′), R′ = R_r (1 − R_r κ_p): no square root, smooth through N = 0
-    q["contact_pressure_sq_Pa2"] = (q["contact_normal_high_N"] * hw.contact_modulus_Pa
-                                    / (math.pi * L * R_r * (1.0 - R_r * kp)))
+    if hw.roller.crowned:
+        # a crowned track roller touches in an ellipse: p_max³ ∝ N (contact.hertz_point_pressure_cubed)
+        q["contact_pressure_exponent"] = 3
+        q["contact_pressure_pow"] = contact.hertz_point_pressure_cubed(
+            q["contact_normal_high_N"], kp, R_r, hw.roller.crown_radius_m, hw.contact_modulus_Pa)
+    else:
+        # a cylindrical ring on the flat track: p_max² = N E* / (π L R′), R′ = R_r (1 − R_r κ_p) (Johnson Eq. 4.45)
+        q["contact_pressure_exponent"] = 2
+        q["contact_pressure_pow"] = (q["contact_normal_high_N"] * hw.contact_modulus_Pa
+                                     / (math.pi * L * R_r * (1.0 - R_r * kp)))
     q["roller_speed_rad_s"] = bearings.roller_spin_speed(omega_cam, geo["pitch_radius_m"],
                                                          geo["pitch_radius_slope_m_per_rad"], R_r)
     r_gear = hw.crank_pitch_radius_m
@@ -837,12 +850,13 @@ REGISTRY: tuple[Constraint, ...] = (
     Constraint("max_contact_stress_Pa", "roller", "state", "max", "Pa", ("MPa", 1e-6),
                "mechanism.cam.material (allowable) × Z_N(design.constraints.design_life_h) / "
                "design.constraints.contact_safety_factor",
-               value=lambda q: np.sqrt(np.maximum(q["contact_pressure_sq_Pa2"], 0.0)),
+               value=contact_pressure,
                limit=lambda q, lim: q["hw"].contact_allowable_Pa(q["range_top_omega_rad_s"], lim.design_life_h)
                / lim.contact_safety_factor,
-               smooth=lambda q, L: 1.0 - q["contact_pressure_sq_Pa2"] / (L * L),
-               scale=1e7, doc="Hertz line-contact pressure roller/cam on the straight contact line (Johnson "
-                              "Eq. 4.45), against the allowable at the design life's cycles"),
+               smooth=lambda q, L: 1.0 - q["contact_pressure_pow"] / L ** q["contact_pressure_exponent"],
+               scale=1e7, doc="Hertz pressure roller/cam: line contact on the straight contact line of a "
+                              "cylindrical ring (Johnson Eq. 4.45), the ellipse of a crowned track roller "
+                              "(Hamrock-Brewe), against the allowable at the design life's cycles"),
     Constraint("max_roller_load_N", "roller", "state", "max", "N", ("N", 1.0),
                "mechanism.roller.bearing (C0) / design.constraints.roller_static_safety_factor",
                value=lambda q: q["contact_normal_high_N"],

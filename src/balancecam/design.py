@@ -486,7 +486,7 @@ def evaluate(cycle, mech: Mechanism, limits, *, friction: bool = True, reference
         speed_table.append({"speed_rpm": float(rpm), "min_contact_force_N": float(np.min(q["contact_axial_low_N"])),
                             "lumped_min_contact_force_N": float(np.min(q["axial_N"])),
                             "max_roller_load_N": float(np.max(q["contact_normal_high_N"])),
-                            "max_contact_stress_Pa": float(np.sqrt(max(np.max(q["contact_pressure_sq_Pa2"]), 0.0))),
+                            "max_contact_stress_Pa": float(np.max(cons_.contact_pressure(q))),
                             "roller_life_h": q["roller_life_h"],
                             "max_gear_bending_stress_Pa": float(np.max(np.abs(q["gear_bending_Pa"]))),
                             "max_key_pressure_Pa": float(np.max(np.abs(q["key_pressure_Pa"]))),

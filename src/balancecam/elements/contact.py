@@ -36,7 +36,8 @@ __all__ = [
     "effective_modulus", "relative_radius", "hertz_line_pressure", "hertz_half_width",
     "CamMaterial", "CAM_MATERIALS", "get_cam_material", "agma_through_hardened_contact_Pa",
     "hardness_from_tensile_HB", "crowned_relative_radii", "hertz_elliptical_contact",
-    "hertz_elliptical_contact_exact", "hertz_point_contact", "hertz_point_pressure", "contact_cycles",
+    "hertz_elliptical_contact_exact", "hertz_point_contact", "hertz_point_pressure",
+    "hertz_point_pressure_cubed", "contact_cycles",
     "ContactLifeCurve", "CONTACT_LIFE_CURVES", "get_contact_life_curve", "life_curve_value", "contact_life_factor",
 ]
 
@@ -431,6 +432,35 @@ def hertz_point_contact(normal_force_N, pitch_curvature_1_per_m, roller_radius_m
     out = hertz_elliptical_contact(normal_force_N, rx, ry, effective_modulus_Pa)
     out["rx_m"], out["ry_m"] = rx, ry
     return out
+
+
+def hertz_point_pressure_cubed(normal_force_N, pitch_curvature_1_per_m, roller_radius_m, crown_radius_m,
+                               effective_modulus_Pa):
+    r"""The cube of the crowned roller's peak Hertz pressure [Pa³]: linear in the force, so smooth through 0.
+
+    Parameters as :func:`hertz_point_contact`; the force may be any sign (the
+    NLP's iterates), the value is then negative and the pressure is 0.
+
+    Notes
+    -----
+    From :func:`hertz_elliptical_contact`, :math:`p_{max} = 6W/(\pi D_x D_y)`
+    with :math:`D_x D_y = 4 k^{1/3} (6\mathcal{E} W R/(\pi E'))^{2/3}`, so
+
+    .. math::
+        p_{max}^3 = rac{3\, W E'^2}{32\, \pi\, k\, \mathcal{E}^2 R^2},
+
+    R the curvature sum's radius, k = α_r^{2/π}, 𝓔 = 1 + (π/2 − 1)/α_r,
+    E' = 2E*; a constraint p ≤ L is then 1 − p³/L³ ≥ 0, linear in W, as the
+    line contact's 1 − p²/L² is.
+    """
+    o = ops(normal_force_N, pitch_curvature_1_per_m, roller_radius_m, crown_radius_m, effective_modulus_Pa)
+    rx, ry = crowned_relative_radii(pitch_curvature_1_per_m, roller_radius_m, crown_radius_m)
+    alpha = ry / rx
+    r_sum = 1.0 / (1.0 / rx + 1.0 / ry)
+    k = o.power(alpha, 2.0 / math.pi)
+    e_int = 1.0 + (0.5 * math.pi - 1.0) / alpha
+    e_prime = 2.0 * effective_modulus_Pa
+    return 3.0 * normal_force_N * e_prime * e_prime / (32.0 * math.pi * k * e_int * e_int * r_sum * r_sum)
 
 
 def hertz_point_pressure(normal_force_N, pitch_curvature_1_per_m, roller_radius_m, crown_radius_m,
