@@ -12,7 +12,7 @@ from pathlib import Path
 import casadi as ca
 import pytest
 
-from _coarse import coarse_optimal_text
+from _coarse import VERY_COARSE, coarse_optimal_text
 from balancecam import spring as sp
 from balancecam.design import follower_mass_of, mechanism_from_problem
 from balancecam.errors import ProblemError
@@ -28,8 +28,8 @@ PARTS = {"rod_length_m": 0.146, "seat_outer_diameter_m": 0.060, "seat_inner_diam
 RHO = 7850.0
 
 
-def _problem(**parts):
-    data = tomllib.loads(coarse_optimal_text())
+def _problem(settings=None, **parts):
+    data = tomllib.loads(coarse_optimal_text() if settings is None else coarse_optimal_text(settings))
     data["mechanism"]["follower"]["mass_from"] = "parts"
     data["mechanism"]["follower"]["parts"] = {**PARTS, **parts}
     return problem_from_dict(data, name="parts")
@@ -84,3 +84,20 @@ def test_bad_parts_name_their_key(key, value):
     with pytest.raises(ProblemError, match=r"mechanism\.follower\.parts\." + (key if key != "fork_block_m"
                                                                                  else "fork_mass_kg")):
         _problem(**{key: value})
+
+
+def test_a_design_by_its_parts_writes_and_reads_back_and_says_so(tmp_path):
+    # the record carries the parts (design.json's cam section holds only finite numbers under unit suffixes, so the
+    # breakdown sits under follower_parts), the folder reads back and the report names the parts and the end coil
+    from balancecam.api import solve
+    from balancecam.evaluate_designs import load_design
+
+    design = solve(_problem(VERY_COARSE), discrete=False, progress=False)
+    design.write(tmp_path / "d", slim=True)
+    cam = load_design(tmp_path / "d")["cam"]
+    assert cam["follower_mass_basis"].startswith("its parts")
+    assert cam["follower_mass_kg"] == pytest.approx(sum(cam["follower_parts"].values()), rel=1e-12)
+    d, D = design.record["spring"]["wire_diameter_m"], design.record["spring"]["mean_diameter_m"]
+    assert cam["follower_end_coil_mass_kg"] == pytest.approx(RHO * math.pi ** 2 * d ** 2 * D / 4.0, rel=1e-9)
+    report = (tmp_path / "d" / "report.md").read_text()
+    assert "sum of its parts" in report and "end coil" in report

@@ -100,7 +100,7 @@ def follower_record(mech_cfg) -> dict:
     fm = follower_mass_of(mech_cfg)
     if fm.basis != "parts":
         return {"follower_mass_basis": "assumed (mechanism.follower.mass_kg)"}
-    return {"follower_mass_basis": "its parts ([mechanism.follower.parts])", "follower_parts_kg": fm.parts_kg,
+    return {"follower_mass_basis": "its parts ([mechanism.follower.parts])", "follower_parts": fm.parts_kg,
             "follower_end_coils": fm.end_coils, "follower_parts_assumed": list(fm.assumed)}
 
 

@@ -478,8 +478,8 @@ def report_blocks(record: dict, folder: Path) -> list:
     cam = r.get("cam", {})
     blocks.append(_table(("item", "value", "unit"),
                          [(lab, _fmt(cam.get(k), sc), u) for k, lab, sc, u in CAM_ROWS if k in cam]))
-    if cam.get("follower_parts_kg"):
-        parts = ", ".join(f"{k} {_fmt(v, 1e3, 3)} g" for k, v in cam["follower_parts_kg"].items())
+    if cam.get("follower_parts"):
+        parts = ", ".join(f"{k} {_fmt(v, 1e3, 3)} g" for k, v in cam["follower_parts"].items())
         blocks.append(("p", f"The follower's mass is the sum of its parts ({parts}), plus "
                             f"{_fmt(cam.get('follower_end_coils'))} end coil(s) of the designed spring "
                             f"({_fmt(cam.get('follower_end_coil_mass_kg'), 1e3, 3)} g) riding on the seat. "
