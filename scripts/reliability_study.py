@@ -36,6 +36,7 @@ COLUMNS = ("process", "reliability", "relative_cost", "residual_velocity_std_rad
 NUMERIC = ("reliability", "relative_cost", "residual_velocity_std_rad_s", "residual_to_stock_ratio", "draws",
            "all_checks_pass_probability", "ci95_low", "ci95_high", "re_solves", "wire_diameter_m", "active_coils",
            "plate_thickness_m", "seconds")
+COUNTS = ("draws", "re_solves")  # written back as integers
 
 
 def main(argv=None) -> int:
@@ -62,7 +63,8 @@ def main(argv=None) -> int:
     kept = []
     if args.cases and table.is_file():
         with open(table, newline="") as fh:
-            kept = [{k: (float(v) if k in NUMERIC else v) for k, v in r.items()} for r in csv.DictReader(fh)]
+            kept = [{k: (int(float(v)) if k in COUNTS else float(v) if k in NUMERIC else v) for k, v in r.items()}
+                    for r in csv.DictReader(fh)]
     rows = []
     for process, rel in cases:
         t0 = time.perf_counter()
