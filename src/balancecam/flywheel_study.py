@@ -210,6 +210,51 @@ def _transients(problem, cycle, mech, engine_I, design_dI, equivalent_dI) -> dic
             "mechanism_torque_fit_error_Nm": fit_err, "runs": runs}
 
 
+#: Below this share of the engine's energy swing the spring's swing makes the mechanism "small for this engine":
+#: a cam that stores a share Z of the surplus can take out roughly that share of the speed swing at best (the
+#: shipped designs: generator 0.17 of the swing -> 0.82 x stock, diesel 0.06 -> 0.94 x, gx120_optimal 0.78 -> 0.31 x).
+SMALL_MECHANISM_ENERGY_RATIO = 0.5
+
+
+def energy_swings(th, engine, engine_I: float, omega_mean: float, spring_swing_J: float) -> dict:
+    """The spring's stored-energy swing against the engine's, the measure of whether a mechanism is big enough.
+
+    Parameters
+    ----------
+    th : ndarray
+        Crank grid over one cycle [rad].
+    engine : callable
+        ``engine(theta, omega) -> torque`` [N m] of the engine alone.
+    engine_I : float
+        The engine's rotating inertia [kg m²].
+    omega_mean : float
+        Governed mean speed [rad/s].
+    spring_swing_J : float
+        The spring's stored-energy swing over the cycle [J] (``design.json["spring"]["stored_energy_swing_J"]``).
+
+    Returns
+    -------
+    dict
+        ``engine_energy_swing_J`` (½ I (ω_max² − ω_min²) of the engine alone in periodic steady state, the
+        surplus work it stores in and draws from its flywheel each cycle), ``spring_energy_swing_J``,
+        ``ratio`` and ``small_for_engine`` (ratio below :data:`SMALL_MECHANISM_ENERGY_RATIO`).
+    """
+    w = periodic_speed(th, engine, engine_I, omega_mean).omega_rad_s
+    e = 0.5 * engine_I * float(np.max(w) ** 2 - np.min(w) ** 2)
+    ratio = float(spring_swing_J) / e if e > 0 else math.inf
+    return {"engine_energy_swing_J": e, "spring_energy_swing_J": float(spring_swing_J), "ratio": ratio,
+            "small_for_engine": bool(ratio < SMALL_MECHANISM_ENERGY_RATIO)}
+
+
+def _energy_sentence(en: dict) -> str:
+    text = (f" The spring's stored energy swings {en['spring_energy_swing_J']:.1f} J a cycle against the engine's "
+            f"{en['engine_energy_swing_J']:.1f} J ({100 * en['ratio']:.0f} %)")
+    if en["small_for_engine"]:
+        return text + (": the mechanism is small for this engine, and can take out roughly that share of the "
+                       "speed swing at best.")
+    return text + "."
+
+
 def flywheel_record(problem, mech, ev, cycle, *, design_flywheel_kg_m2: float = 0.0, transients: bool = True) -> dict:
     """The ``flywheel`` section of a design record: the design against the flywheel it replaces.
 
@@ -259,12 +304,13 @@ def flywheel_record(problem, mech, ev, cycle, *, design_flywheel_kg_m2: float = 
                          "friction_loss_J_per_cycle": op_loss, "friction_power_W": op_p, "by_speed": friction},
            "design_flywheel": {"added_inertia_kg_m2": design_dI, "mass_kg": design_dm, "shape": f.shape},
            "total_added_mass_kg": total_mass, "total_added_inertia_kg_m2": total_I,
-           "lighter": None, "mass_difference_kg": None}
+           "lighter": None, "mass_difference_kg": None,
+           "energy": energy_swings(th, engine, engine_I, wbar, ev.spring["stored_energy_swing_J"])}
     try:
         dI = fw.equivalent_inertia(th, engine, engine_I, wbar, residual)
     except ValueError as exc:   # a design no smoother than what removing half the inertia gives
         out["verdict"] = (f"No flywheel compares: {exc}. The design ({residual:.3g} rad/s) does not smooth the "
-                          f"engine alone ({stock_std:.3g} rad/s).")
+                          f"engine alone ({stock_std:.3g} rad/s)." + _energy_sentence(out["energy"]))
         out["target"] = _target_comparison(problem, cycle, ev, engine_I, engine, out)
         return out
     own = out["engine_flywheel_kg_m2"]
@@ -288,7 +334,8 @@ def flywheel_record(problem, mech, ev, cycle, *, design_flywheel_kg_m2: float = 
                f"crank, with {op_p:.0f} W of friction at {cycle.speed_rpm:g} rpm and {top_p['friction_power_W']:.0f} W "
                f"at {top_p['speed_rpm']:g} rpm; the equivalent flywheel, a {geo['material']} rim at "
                f"{1e3 * r:.0f} mm, weighs {rim:.2f} kg ({equivalent['disc_mass_kg']:.2f} kg as a disc) and adds "
-               f"{dI:.3g} kg m² ({dI / total_I:.0f} x the mechanism's) with no friction.")
+               f"{dI:.3g} kg m² ({dI / total_I:.0f} x the mechanism's) with no friction."
+               + _energy_sentence(out["energy"]))
     out.update(equivalent=equivalent, lighter=lighter, mass_difference_kg=rim - total_mass, verdict=verdict)
     out["target"] = _target_comparison(problem, cycle, ev, engine_I, engine, out)
     if transients:

@@ -238,6 +238,17 @@ def _si(name, v):
 AS_BUILT_TARGET = 0.99
 
 
+def capping_line(record: dict) -> str | None:
+    """Which bounds cap the design: its variables on their bounds, each with the key that moves it (or None)."""
+    at = [(k, "lower" if v.get("at") == "lower" else "upper", v.get("bound"))
+          for k, v in (record.get("variables_at_bounds") or {}).items()]
+    if not at:
+        return None
+    return ("Capped by: " + "; ".join(f"{k} at its {side} bound {_si(k, b)} (design.variables.{k}.{side})"
+                                      for k, side, b in at)
+            + ". The optimum presses on these: a wider bound (the next stock size) would give more.")
+
+
 def as_built_line(ab: dict) -> str:
     """One line of ``design.json["as_built"]``: pass rate with its interval, the least-passed checks, quantiles."""
     lo, hi = ab["all_checks_ci95"]
@@ -428,10 +439,9 @@ def report_blocks(record: dict, folder: Path) -> list:
         blocks.append(("p", f"Limits include the problem's manufacturing margin: each is {100 * lm:g} % inside its nominal value."))
     if active:
         blocks.append(("p", "Active constraints (margin below 1 % of the limit): " + ", ".join(active) + "."))
-    at_bounds = [f"{k} ({'lower' if v.get('at') == 'lower' else 'upper'} bound {_si(k, v.get('bound'))})"
-                 for k, v in (r.get("variables_at_bounds") or {}).items()]
-    if at_bounds:
-        blocks.append(("p", "Design variables on their bounds: " + ", ".join(at_bounds) + "."))
+    capped = capping_line(r)
+    if capped:
+        blocks.append(("p", capped))
     ps = r.get("phase_sensitivity")
     if ps:
         res = ps["residual_std_rad_s"]

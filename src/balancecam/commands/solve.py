@@ -9,7 +9,7 @@ from ..api import solve, with_processes
 from ..elements.tolerances import PROCESSES
 from ..output import check_out
 from ..problem import load_problem
-from ..report import as_built_line, conflict_rows
+from ..report import as_built_line, capping_line, conflict_rows
 from ._checks import check_lift_band, draws_arg
 
 
@@ -84,6 +84,12 @@ def run(args) -> int:
               f"back-offs " + (", ".join(f"{k} {100 * v:.2g} %" for k, v in sorted(rel["backoff"].items())) or "none"))
     if record.get("as_built"):
         print("  " + as_built_line(record["as_built"]))
+    capped = capping_line(record)
+    if capped:
+        print("  " + capped)
+    fly = record.get("flywheel") or {}
+    if fly.get("verdict"):
+        print("  worth building? " + fly["verdict"])
     pc = record.get("process_choice")
     if pc:
         print(f"  process ({pc['rule']}): {pc['reason']}; " + "; ".join(
