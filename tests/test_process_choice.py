@@ -10,7 +10,7 @@ import csv
 import pytest
 from _coarse import VERY_COARSE, coarse_problem
 
-from balancecam.api import choose_process, solve
+from balancecam.api import choose_option, solve
 from balancecam.errors import ProblemError
 
 
@@ -25,24 +25,24 @@ ROWS = [_row("laser", 1.0, 1.06, 0.991), _row("milled", 3.0, 0.95, 0.995), _row(
 
 def test_choice_rules_by_hand():
     # smoothest of all: ground 0.88
-    assert ROWS[choose_process(ROWS, "smoothest")[0]]["process"] == "ground"
+    assert ROWS[choose_option(ROWS, "smoothest")[0]]["process"] == "ground"
     # held to 99 %: wire-edm (0.97) drops out, ground still the smoothest
-    k, why = choose_process(ROWS, "smoothest", reliability=0.99)
+    k, why = choose_option(ROWS, "smoothest", reliability=0.99)
     assert ROWS[k]["process"] == "ground" and "99 %" in why
     # cheapest within 5 % of 0.88 (<= 0.924): wire-edm (cost 4) at 0.90, unless held to 99 %: then ground (cost 6)
-    assert ROWS[choose_process(ROWS, "cheapest", 0.05)[0]]["process"] == "wire-edm"
-    assert ROWS[choose_process(ROWS, "cheapest", 0.05, reliability=0.99)[0]]["process"] == "ground"
+    assert ROWS[choose_option(ROWS, "cheapest", 0.05)[0]]["process"] == "wire-edm"
+    assert ROWS[choose_option(ROWS, "cheapest", 0.05, reliability=0.99)[0]]["process"] == "ground"
     # within 20 % (<= 1.056) milled qualifies; within 21 % (<= 1.0648) laser does
-    assert ROWS[choose_process(ROWS, "cheapest", 0.20)[0]]["process"] == "milled"
-    assert ROWS[choose_process(ROWS, "cheapest", 0.21)[0]]["process"] == "laser"
+    assert ROWS[choose_option(ROWS, "cheapest", 0.20)[0]]["process"] == "milled"
+    assert ROWS[choose_option(ROWS, "cheapest", 0.21)[0]]["process"] == "laser"
     # equal residuals (a nominal design is the same for every process): the cheaper
     tie = [_row("ground", 6.0, 0.873, 0.88), _row("laser", 1.0, 0.873, 0.0005)]
-    assert tie[choose_process(tie, "smoothest")[0]]["process"] == "laser"
+    assert tie[choose_option(tie, "smoothest")[0]]["process"] == "laser"
     # none reaches 99 %: the one that passes most, and the reason says so
-    k, why = choose_process(tie, "smoothest", reliability=0.99)
+    k, why = choose_option(tie, "smoothest", reliability=0.99)
     assert tie[k]["process"] == "ground" and why.startswith("no process reaches 99 %")
     # no design at all
-    assert choose_process([_row("laser", 1.0, None, None, "infeasible")])[0] is None
+    assert choose_option([_row("laser", 1.0, None, None, "infeasible")])[0] is None
 
 
 def test_process_options_end_to_end(tmp_path):

@@ -33,7 +33,7 @@ import numpy as np
 from .asbuilt import next_backoffs
 from .constraints import REGISTRY
 from .elements.tolerances import get_process
-from .errors import UserError
+from .errors import ProblemError, UserError
 from .optimize.config import BackoffConfig
 from .optimize.solve import neighbour_start
 from .output import result_dir, write_json
@@ -167,6 +167,13 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     """
     if isinstance(problem, (str, Path)):
         problem = load_problem(problem)
+    if problem.design.discrete.rollers:
+        return _choose_roller(problem, discrete, progress, workers, as_built)
+    return _solve_with_process(problem, discrete, progress, workers, as_built)
+
+
+def _solve_with_process(problem, discrete, progress, workers, as_built) -> Design:
+    """One roller's design: its process chosen among ``design.tolerances.process_options``, or its one process."""
     if problem.design.tolerances.process_options:
         return _choose_process(problem, discrete, progress, workers, as_built)
     return _solve_for_process(problem, discrete, progress, workers, as_built)
@@ -211,9 +218,10 @@ def with_processes(problem, processes):
     return problem.replace(design=dataclasses.replace(problem.design, tolerances=tol))
 
 
-def _process_row(process: str, design: Design, seconds: float) -> dict:
-    """One row of :data:`PROCESS_COLUMNS`: the process's design, its as-built pass share (fresh draws, or the
-    reliability loop's last draws when no fresh ones were checked) and its cost."""
+def _option_row(label: str, option: str, design: Design, seconds: float, relative_cost: float) -> dict:
+    """One row of a discrete choice (:data:`balancecam.record.PROCESS_COLUMNS` with ``label`` for "process"):
+    the option's design, its as-built pass share (fresh draws, or the reliability loop's last draws when no
+    fresh ones were checked), whether it passes every check as drawn, and its cost."""
     r = design.record
     ab, rel, m = r.get("as_built") or {}, r.get("reliability") or {}, r.get("metrics") or {}
     share, lo, hi, on = ab.get("all_checks_pass_probability"), *(ab.get("all_checks_ci95") or (None, None)), ""
@@ -223,7 +231,8 @@ def _process_row(process: str, design: Design, seconds: float) -> dict:
         last = [h for h in rel["iterations"] if "all_checks_pass_probability" in h][-1]
         share, on = last["all_checks_pass_probability"], f"{rel['draws_per_iteration']} reliability-loop draws"
     spring = r.get("spring") or {}
-    return {"process": process, "relative_cost": get_process(process).relative_cost, "status": design.status,
+    return {label: option, "relative_cost": relative_cost, "status": design.status,
+            "feasible": bool(r.get("all_constraints_satisfied", design.status == "optimal")),
             "residual_velocity_std_rad_s": m.get("residual_velocity_std_rad_s"),
             "residual_to_stock_ratio": m.get("residual_to_stock_ratio"), "all_checks_pass_probability": share,
             "ci95_low": lo, "ci95_high": hi, "pass_measured_on": on,
@@ -233,11 +242,13 @@ def _process_row(process: str, design: Design, seconds: float) -> dict:
             "chosen": False, "seconds": seconds}
 
 
-def choose_process(rows: list, rule: str = "smoothest", within: float = 0.05, reliability: float = 0.0):
-    """Which process of :data:`PROCESS_COLUMNS` rows ``design.tolerances.process_choice`` picks.
+def choose_option(rows: list, rule: str = "smoothest", within: float = 0.05, reliability: float = 0.0,
+                  label: str = "process"):
+    """Which option of a discrete choice's rows (:func:`_option_row`) ``rule`` picks: the cutting process
+    (``design.tolerances.process_choice``) or the roller (``design.discrete.rollers``, by ``label = "roller"``).
 
-    Eligible are the processes with a design whose as-built pass share reaches ``reliability`` (all with a
-    design when it is 0). ``"smoothest"`` takes the lowest residual speed std, the cheaper of equal ones;
+    Eligible are the options with a design that passes every check as drawn and whose as-built pass share
+    reaches ``reliability`` (all such when it is 0). ``"smoothest"`` takes the lowest residual speed std, the cheaper of equal ones;
     ``"cheapest"`` the cheapest whose residual is at most ``(1 + within)`` times the smoothest eligible one's.
     When no process reaches ``reliability``, the one that passes most is taken, and the reason says so.
 
@@ -246,14 +257,14 @@ def choose_process(rows: list, rule: str = "smoothest", within: float = 0.05, re
     (int or None, str)
         The row chosen (None when no process has a design) and why, in one sentence.
     """
-    ok = [i for i, r in enumerate(rows) if r["status"] == "optimal"]
+    ok = [i for i, r in enumerate(rows) if r["status"] == "optimal" and r.get("feasible", True)]
     if not ok:
-        return None, "no process gives a design"
+        return None, f"no {label} gives a design that passes every check"
     share = {i: rows[i]["all_checks_pass_probability"] for i in ok}
     elig = [i for i in ok if reliability <= 0 or (share[i] is not None and share[i] >= reliability)]
     if not elig:
         best = max(ok, key=lambda i: (share[i] or 0.0, -rows[i]["relative_cost"]))
-        return best, (f"no process reaches {100 * reliability:g} % as built; {rows[best]['process']} passes the most "
+        return best, (f"no {label} reaches {100 * reliability:g} % as built; {rows[best][label]} passes the most "
                       f"({100 * (share[best] or 0.0):.2f} %)")
     res = {i: rows[i]["residual_velocity_std_rad_s"] for i in elig}
     smooth = min(res.values())
@@ -262,17 +273,17 @@ def choose_process(rows: list, rule: str = "smoothest", within: float = 0.05, re
     k = min(near, key=lambda i: (rows[i]["relative_cost"], res[i]))
     held = f" of those that pass {100 * reliability:g} % as built" if reliability > 0 else ""
     if rule == "smoothest":
-        tied = (f", the cheapest of {len(near)} equally smooth ({', '.join(rows[i]['process'] for i in near)})"
+        tied = (f", the cheapest of {len(near)} equally smooth ({', '.join(rows[i][label] for i in near)})"
                 if len(near) > 1 else "")
-        return k, (f"{rows[k]['process']}: the smoothest{held} ({res[k]:.4g} rad/s, relative cost "
-                   f"{rows[k]['relative_cost']:g}{tied})")
-    return k, (f"{rows[k]['process']}: the cheapest{held} within {100 * within:g} % of the smoothest "
+        cost = f", relative cost {rows[k]['relative_cost']:g}" if label == "process" else ""
+        return k, f"{rows[k][label]}: the smoothest{held} ({res[k]:.4g} rad/s{cost}{tied})"
+    return k, (f"{rows[k][label]}: the cheapest{held} within {100 * within:g} % of the smoothest "
                f"({res[k]:.4g} against {smooth:.4g} rad/s, relative cost {rows[k]['relative_cost']:g})")
 
 
 def _choose_process(problem, discrete, progress, workers, as_built) -> Design:
     """Solve ``problem`` for each process of ``design.tolerances.process_options`` and return the one
-    :func:`choose_process` picks, its record holding every process's row (``design.json["process_choice"]``).
+    :func:`choose_option` picks, its record holding every process's row (``design.json["process_choice"]``).
 
     A nominal design (reliability 0) does not depend on the process: it is solved once, and each process only
     checks it as built. With a reliability, each process has its own loop and design.
@@ -293,8 +304,8 @@ def _choose_process(problem, discrete, progress, workers, as_built) -> Design:
         if lim.reliability <= 0 and nominal is None and d.status == "optimal":
             nominal = d
         designs.append(d)
-        rows.append(_process_row(process, d, time.perf_counter() - t0))
-    k, why = choose_process(rows, tol.process_choice, tol.process_within, lim.reliability)
+        rows.append(_option_row("process", process, d, time.perf_counter() - t0, get_process(process).relative_cost))
+    k, why = choose_option(rows, tol.process_choice, tol.process_within, lim.reliability)
     chosen = designs[0 if k is None else k]
     for i, r in enumerate(rows):
         r["chosen"] = i == k
@@ -304,6 +315,62 @@ def _choose_process(problem, discrete, progress, workers, as_built) -> Design:
                                        "rows": rows}
     if progress:
         print(f"[{problem.name}] process: {why}", file=sys.stderr, flush=True)
+    return chosen
+
+
+def with_roller(problem, bearing: str):
+    """``problem`` with ``[mechanism.roller] bearing`` set to ``bearing`` and the cam's roller radius following it.
+
+    Raises
+    ------
+    balancecam.errors.ProblemError
+        The roller does not fit the cam (its radius reaches the prime circle).
+    """
+    m = problem.mechanism
+    mech = dataclasses.replace(m, roller=dataclasses.replace(m.roller, bearing=bearing),
+                               cam=dataclasses.replace(m.cam, roller_radius_m=0.0))
+    mech.check("mechanism")  # resolves the roller radius from the bearing, refuses one that does not fit
+    return problem.replace(mechanism=mech)
+
+
+def _choose_roller(problem, discrete, progress, workers, as_built) -> Design:
+    """Design ``problem`` with each roller of ``design.discrete.rollers`` and return the one :func:`choose_option`
+    picks (the smoothest that passes every check and the reliability), its record holding every roller's row
+    (``design.json["roller_choice"]``).
+
+    Each roller is a full design (spring search, reliability loop, process choice): the roller changes the
+    cam's pitch curve, the contact and the roller's life and load, so nothing of one carries to the next.
+    """
+    rollers, lim = problem.design.discrete.rollers, problem.design.constraints
+    designs, rows = [], []
+    for n, bearing in enumerate(rollers):
+        if progress:
+            print(f"[{problem.name}] roller {bearing} ({n + 1}/{len(rollers)})", file=sys.stderr, flush=True)
+        t0 = time.perf_counter()
+        try:
+            p = with_roller(problem, bearing)
+        except ProblemError as exc:
+            designs.append(None)
+            rows.append({"roller": bearing, "relative_cost": 1.0, "status": f"refused: {exc}", "feasible": False,
+                         "residual_velocity_std_rad_s": None, "all_checks_pass_probability": None, "chosen": False,
+                         "seconds": time.perf_counter() - t0})
+            continue
+        d = _solve_with_process(p, discrete, progress, workers, as_built)
+        designs.append(d)
+        rows.append(_option_row("roller", bearing, d, time.perf_counter() - t0, 1.0))
+    k, why = choose_option(rows, "smoothest", reliability=lim.reliability, label="roller")
+    present = [d for d in designs if d is not None]
+    if not present:
+        raise ProblemError("design.discrete.rollers", "no listed roller fits the cam: " + "; ".join(
+            f"{r['roller']}: {r['status']}" for r in rows))
+    chosen = designs[k] if k is not None else present[0]
+    for i, r in enumerate(rows):
+        r["chosen"] = i == k
+    chosen.record["roller_choice"] = {"options": list(rollers), "reliability": lim.reliability,
+                                      "chosen": None if k is None else rows[k]["roller"], "reason": why,
+                                      "rows": rows}
+    if progress:
+        print(f"[{problem.name}] roller: {why}", file=sys.stderr, flush=True)
     return chosen
 
 

@@ -173,7 +173,7 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
 
 
 #: ``design.json["process_choice"]["rows"]`` and ``processes.csv``: one row per process of
-#: ``design.tolerances.process_options`` (balancecam.api.choose_process).
+#: ``design.tolerances.process_options`` (balancecam.api.choose_option).
 PROCESS_COLUMNS = ("process", "relative_cost", "status", "residual_velocity_std_rad_s", "residual_to_stock_ratio",
                    "all_checks_pass_probability", "ci95_low", "ci95_high", "pass_measured_on", "least_passed",
                    "reliability_stopped", "backoff", "wire_diameter_m", "active_coils", "chosen", "seconds")

@@ -324,6 +324,24 @@ def process_blocks(blocks: list, choice: dict | None, folder: Path) -> None:
         blocks.append(("img", "processes.png", "each process's residual speed std against its relative cost"))
 
 
+def roller_blocks(blocks: list, choice: dict | None) -> None:
+    """The roller chosen among ``design.discrete.rollers`` (``design.json["roller_choice"]``)."""
+    if not choice:
+        return
+    blocks.append(("h2", "Roller: a discrete design choice"))
+    blocks.append(("p", f"Rollers {', '.join(choice['options'])}, each designed in full"
+                        + (f" and held to {100 * choice['reliability']:g} % of its as-built mechanisms"
+                           if choice["reliability"] else "") + f". **{choice['reason']}.** This folder is that design."))
+    blocks.append(_table(("roller", "residual speed std [rad/s]", "× stock", "passes as drawn", "pass every check as "
+                          "built [%]", ""),
+                         [(row["roller"], _fmt(row["residual_velocity_std_rad_s"]),
+                           _fmt(row.get("residual_to_stock_ratio"), digits=3), _fmt(row.get("feasible")),
+                           "" if row["all_checks_pass_probability"] is None
+                           else _fmt(100 * row["all_checks_pass_probability"], digits=4),
+                           "chosen" if row["chosen"] else row["status"] if row["status"] != "optimal" else "")
+                          for row in choice["rows"]]))
+
+
 def design_verdict(record: dict) -> tuple[str, str, str]:
     """The worst verdict of every check and warning of a design record.
 
@@ -453,6 +471,7 @@ def report_blocks(record: dict, folder: Path) -> list:
     as_built_blocks(blocks, r.get("as_built"), folder)
     reliability_blocks(blocks, r.get("reliability"))
     process_blocks(blocks, r.get("process_choice"), folder)
+    roller_blocks(blocks, r.get("roller_choice"))
     el = r.get("elements") or {}
     if el.get("speeds"):
         blocks.append(("h2", "Machine elements across the speed range"))

@@ -97,5 +97,12 @@ def run(args) -> int:
                                                         f"{r['residual_velocity_std_rad_s']:.4g} rad/s")
             + ("" if r["all_checks_pass_probability"] is None else f" {100 * r['all_checks_pass_probability']:.1f} %")
             for r in pc["rows"]))
+    rc = record.get("roller_choice")
+    if rc:
+        print(f"  roller: {rc['reason']}; " + "; ".join(
+            f"{r['roller']} " + ("no design" if r["residual_velocity_std_rad_s"] is None else
+                                 f"{r['residual_velocity_std_rad_s']:.4g} rad/s"
+                                 + ("" if r["feasible"] else " (fails a check)"))
+            for r in rc["rows"]))
     print(f"wrote {out}/")
     return 0

@@ -15,6 +15,7 @@ from ..engine.config import LoadConfig
 from ..errors import ProblemError
 from ..flywheel import SPEED_FLUCTUATION_CLASSES
 from ..constraints import REGISTRY
+from ..elements.bearings import get_roller
 from ..elements.fatigue import RELIABILITY_FACTORS
 from ..elements.tolerances import DISTRIBUTIONS, PROCESSES
 from ..schema import param, section
@@ -200,6 +201,18 @@ class DiscreteConfig:
     wire_sizes_m: list[float] = param((), unit="m", gt=0, doc="Available wire diameters (empty = the shipped metric series, balancecam.optimize.discrete.WIRE_SIZES_M)")
     coil_step: float = param(0.25, unit="-", gt=0, doc="Active coils in multiples of this (quarter coils)")
     neighbours: int = param(2, unit="-", ge=1, doc="Listed wire sizes tried on each side of the continuous optimum")
+    rollers: list[str] = param((), doc="Catalogue rollers the design chooses among (balancecam.elements.bearings.ROLLERS designations, e.g. '6201-2RSH', 'NBS LR 201 NPP'): each is designed in full (spring search, reliability loop, process choice) and the smoothest whose design passes every check, and design.constraints.reliability of its as-built draws, is kept (design.json['roller_choice']); empty = mechanism.roller.bearing alone")
+
+    def check(self, path):
+        seen = set()
+        for i, r in enumerate(self.rollers):
+            if r in seen:
+                raise ProblemError(f"{path}.rollers[{i}]", f"{r!r} is listed twice")
+            seen.add(r)
+            try:
+                get_roller(r)
+            except ValueError as exc:
+                raise ProblemError(f"{path}.rollers[{i}]", str(exc)) from None
 
 
 #: What the NLP minimises (``design.targets.objective``).
@@ -231,7 +244,7 @@ class TargetsConfig:
                                "max_speed_fluctuation or speed_fluctuation_class")
 
 
-#: How ``design.tolerances.process_options`` are chosen among (balancecam.api.choose_process).
+#: How ``design.tolerances.process_options`` are chosen among (balancecam.api.choose_option).
 PROCESS_CHOICES = ("smoothest", "cheapest")
 
 
