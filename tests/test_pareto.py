@@ -275,3 +275,18 @@ def test_every_objective_overrides_a_limit_the_nlp_and_the_check_both_know():
     row_limits = {_limit_field(c) for c in REGISTRY}
     for obj in front.OBJECTIVES.values():
         assert obj.override in lim_fields and obj.override in row_limits, obj
+
+
+def test_a_failing_comparison_still_writes_the_front(coarse_front, tmp_path, capsys):
+    # issue 24: pareto computed all its points, then raised at the optional comparison and wrote nothing.
+    # gx120_idle has no [mechanism], so there is no thesis design to compare: a warning, and the front is written
+    prob = coarse_front[0]
+    out = tmp_path / "front"
+    rc = balancecam(["pareto", str(prob), "--points", "2", "--workers", "1", "--designs", "none",
+                     "--compare", str(PROBLEMS / "gx120_idle.toml"), "--out", str(out)])
+    assert rc == 0
+    summ = json.loads((out / "pareto.json").read_text())
+    assert summ["thesis"] is None and "gx120_idle" in summ["comparison_warning"]
+    assert "warning" in capsys.readouterr().err
+    with open(out / "pareto.csv", newline="") as fh:
+        assert len(list(csv.DictReader(fh))) == 2

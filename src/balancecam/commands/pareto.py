@@ -166,7 +166,7 @@ def resolve_compare(problem, problem_path: Path, compare: str | None):
     return find_compare_problem(problem_path) or problem
 
 
-def summary(result, thesis: dict | None, position: dict | None, problem, compare_name) -> dict:
+def summary(result, thesis: dict | None, position: dict | None, problem, compare_name, warning=None) -> dict:
     obj = result.objective
     fx, fy = result.front()
     knee = result.points[result.knee] if result.knee is not None else None
@@ -181,7 +181,8 @@ def summary(result, thesis: dict | None, position: dict | None, problem, compare
             "failed": [p["index"] for p in result.points if not p["feasible"]],
             "knee": None if knee is None else {"index": knee["index"], "design_dir": f"points/{knee['index']:02d}",
                                                **knee["values"]},
-            "thesis": None if thesis is None else {"problem": compare_name, **thesis, **(position or {})}}
+            "thesis": None if thesis is None else {"problem": compare_name, **thesis, **(position or {})},
+            "comparison_warning": warning}
 
 
 def run(args) -> int:
@@ -200,12 +201,18 @@ def run(args) -> int:
     check_out(out)
     result = sweep(problem, objective=args.objective, points=args.points, workers=args.workers,
                    scheduler=args.scheduler, start=args.start, designs=args.designs, html=args.html)
-    thesis = position = None
+    thesis = position = warning = None
     if compare is not None:
         print(f"pareto {problem.name}: thesis design from {compare.name} ...", file=sys.stderr)
-        thesis = thesis_point(problem, compare)
-        fx, fy = result.front()
-        position = compare_with_front(fx, fy, thesis, result.objective.column)
+        try:   # optional: a comparison that fails must not lose the front just computed
+            thesis = thesis_point(problem, compare)
+            fx, fy = result.front()
+            position = compare_with_front(fx, fy, thesis, result.objective.column)
+        except ValueError as exc:   # UserError and ProblemError are ValueErrors
+            thesis = position = None
+            warning = (f"the comparison with {compare.name}'s design failed, so the front is written without it: "
+                       f"{' '.join(str(exc).split())}")
+            print(f"pareto {problem.name}: warning: {warning}", file=sys.stderr)
     rows = pareto_rows(result)
     with result_dir(out) as tmp:
         for p in result.points:
@@ -221,7 +228,7 @@ def run(args) -> int:
                 write_report(d, html=True)
         write_pareto_csv(tmp / "pareto.csv", rows, result.objective.column)
         write_json(tmp / "pareto.json", summary(result, thesis, position, problem,
-                                                compare.name if compare is not None else None))
+                                                compare.name if compare is not None else None, warning))
         plot_front(tmp / "pareto.png", result, thesis,
                    f"{problem.name}: residual speed std vs {result.objective.label}")
     col, unit = result.objective.column, result.objective.unit
