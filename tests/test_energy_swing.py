@@ -22,12 +22,12 @@ def test_a_sinusoidal_torque_swings_twice_its_amplitude():
         assert en["ratio"] == pytest.approx(0.25, rel=1e-4) and en["small_for_engine"]
 
 def test_the_sentence_says_small_only_below_the_threshold():
-    small = {"engine_energy_swing_J": 123.3, "spring_energy_swing_J": 20.4, "ratio": 20.4 / 123.3,
-             "small_for_engine": 20.4 / 123.3 < SMALL_MECHANISM_ENERGY_RATIO}
-    big = {"engine_energy_swing_J": 23.6, "spring_energy_swing_J": 18.3, "ratio": 18.3 / 23.6,
-           "small_for_engine": 18.3 / 23.6 < SMALL_MECHANISM_ENERGY_RATIO}
-    assert "small for this engine" in _energy_sentence(small) and "(17 %)" in _energy_sentence(small)
-    assert "small" not in _energy_sentence(big) and "(78 %)" in _energy_sentence(big)
+    small = {"engine_energy_swing_J": 126.3, "spring_energy_swing_J": 20.4, "ratio": 20.4 / 126.3,
+             "small_for_engine": 20.4 / 126.3 < SMALL_MECHANISM_ENERGY_RATIO}
+    big = {"engine_energy_swing_J": 25.1, "spring_energy_swing_J": 18.3, "ratio": 18.3 / 25.1,
+           "small_for_engine": 18.3 / 25.1 < SMALL_MECHANISM_ENERGY_RATIO}
+    assert "small for this engine" in _energy_sentence(small) and "(16 %)" in _energy_sentence(small)
+    assert "small" not in _energy_sentence(big) and "(73 %)" in _energy_sentence(big)
 
 def test_the_coarse_record_against_its_own_stock_speed(coarse_design, tmp_path):
     import copy

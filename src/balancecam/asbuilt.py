@@ -4,8 +4,10 @@ A design's record holds the nominal part. Every built part is off its
 drawing by its tolerance (``[design.tolerances]``,
 :mod:`balancecam.elements.tolerances`): the spring's wire, coil diameter,
 coils, modulus and free length, the preload set at assembly, the cam phase,
-the guide friction, the follower's mass, and the cut profile's error spread
-over the cam harmonics by its process. :func:`as_built` draws N such
+the guide friction, the follower's mass, the cut profile's error spread
+over the cam harmonics by its process, and (``engine_cov_imep`` > 0) the
+engine's cycle-to-cycle scatter, one combustion draw per mechanism
+(:class:`balancecam.variability.EngineDraws`). :func:`as_built` draws N such
 mechanisms with a seed and puts each through the same checking simulation
 and constraint registry as the nominal design (:func:`balancecam.design.evaluate`,
 every operating point and every speed of the range; the profile error goes

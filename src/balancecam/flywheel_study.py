@@ -212,7 +212,8 @@ def _transients(problem, cycle, mech, engine_I, design_dI, equivalent_dI) -> dic
 
 #: Below this share of the engine's energy swing the spring's swing makes the mechanism "small for this engine":
 #: a cam that stores a share Z of the surplus can take out roughly that share of the speed swing at best (the
-#: shipped designs: generator 0.17 of the swing -> 0.82 x stock, diesel 0.06 -> 0.94 x, gx120_optimal 0.78 -> 0.31 x).
+#: shipped designs: generator 0.16 of the swing -> 0.82 x stock, diesel 0.06 -> 0.94 x, gx120_optimal 0.73 -> 0.31 x;
+#: a rough guide, not a bound: gx120_construction stores 0.43 and reaches 0.52 x).
 SMALL_MECHANISM_ENERGY_RATIO = 0.5
 
 

@@ -14,6 +14,9 @@ figure, through the same statistic the bench reports.
   speed-proportional (governor-like) load.
 * :func:`variability_statistics` — periodic vs multi-cycle std, single cycle
   and the mean of N cycles, the irremovable spread.
+* :func:`engine_draws` / :class:`EngineDraws` — one drawn cycle per as-built
+  mechanism (``design.tolerances.engine_cov_imep``), at the operating point's
+  throttle held fixed (:func:`fixed_throttle`).
 
 References
 ----------
