@@ -23,7 +23,7 @@ from . import spring as sp
 from .constraints import Hardware, hardware_from_config
 from .dynamics import periodic_speed, speed_metrics, torque_metrics
 from .elements import bearings, follower as follower_parts, hub, plate as plate_el, rattle, surge
-from .mechanism import crank_derivatives, follower_effective_mass, follower_forces, mechanism_torque
+from .mechanism import crank_derivatives, follower_forces, mechanism_torque, spring_follower_mass
 
 LiftLaw = Callable[[np.ndarray], tuple]
 
@@ -103,7 +103,9 @@ class Mechanism:
     @property
     def effective_mass_kg(self) -> float:
         """Follower, the moving end coils and a third of the active spring mass [kg]."""
-        return follower_effective_mass(self.follower_mass_kg, self.spring_mass_kg, self.end_coil_mass_kg)
+        g = self.spring
+        return float(spring_follower_mass(self.follower_mass_kg, g.wire_diameter_m, g.mean_diameter_m, g.active_coils,
+                                          self.follower_end_coils, g.material_data.density_kg_m3))
 
     def lift_on_crank(self, theta_rad):
         """Lift and its crank-angle derivatives at crank angles θ: (s, s_θ, s_θθ)."""

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from ._backend import ops, smooth_abs, smooth_sign
 from .cam import pitch_tangent
+from .spring import wire_mass
 
 
 def crank_derivatives(s_phi, s_phi2, gear_ratio):
@@ -81,6 +82,33 @@ def follower_effective_mass(follower_mass_kg, spring_mass_kg, end_coil_mass_kg=0
     on the moving seat moves with the follower, whole.
     """
     return follower_mass_kg + end_coil_mass_kg + spring_mass_kg / 3.0
+
+
+def spring_follower_mass(follower_mass_kg, wire_diameter_m, mean_diameter_m, active_coils, end_coils,
+                         density_kg_m3):
+    """:func:`follower_effective_mass` of a spring given by its geometry [kg].
+
+    Parameters
+    ----------
+    follower_mass_kg : float
+        The follower's own moving parts [kg].
+    wire_diameter_m, mean_diameter_m : float or casadi.SX
+        Wire d and mean coil diameter D [m].
+    active_coils : float or casadi.SX
+        Active coils nₐ [-] (a third of their mass moves with the follower).
+    end_coils : float
+        Inactive coils riding on the moving seat [-] (whole).
+    density_kg_m3 : float
+        Wire density ρ [kg/m³].
+
+    Notes
+    -----
+    The wire masses are :func:`balancecam.spring.wire_mass`, ρ π² d² D N / 4
+    (Shigley Eq. 10-26), for N = nₐ and N = ``end_coils``.
+    """
+    return follower_effective_mass(follower_mass_kg,
+                                   wire_mass(wire_diameter_m, mean_diameter_m, active_coils, density_kg_m3),
+                                   wire_mass(wire_diameter_m, mean_diameter_m, end_coils, density_kg_m3))
 
 
 def tan_pressure_angle(s, s_theta, base_radius_m, gear_ratio, offset_m=0.0):

@@ -83,6 +83,11 @@ class VariabilitySpec:
     governor_time_s: float = 0.5
     seed: int = 17
 
+    def scaled_sigmas(self, scale: float) -> dict:
+        """The sigmas times ``scale`` (the multiplier that reaches :attr:`target_cov_imep`), keyed as the record's."""
+        return {"sigma_advance_deg": scale * self.sigma_advance_deg, "sigma_duration_rel": scale * self.sigma_duration_rel,
+                "sigma_wiebe_m_rel": scale * self.sigma_wiebe_m_rel, "sigma_mass_rel": scale * self.sigma_mass_rel}
+
     def check(self):
         if self.target_cov_imep < 0 or self.cycles < 2 or self.warmup < 0 or self.average_cycles < 1:
             raise UserError("variability: target_cov_imep >= 0, cycles >= 2, warmup >= 0, average_cycles >= 1 needed")
@@ -193,8 +198,7 @@ def draw_cycles(engine, spec: VariabilitySpec, n: int, base_dir=None):
     T0, T1, T2, imep = cycle_torques(engine, z, spec, scale, base_dir)
     cov = float(np.std(imep) / np.mean(imep)) if scale > 0 else 0.0
     return {"T0": T0, "T1": T1, "T2": T2, "imep_Pa": imep, "cov_imep": cov, "scale": scale,
-            "sigma_advance_deg": scale * spec.sigma_advance_deg, "sigma_duration_rel": scale * spec.sigma_duration_rel,
-            "sigma_wiebe_m_rel": scale * spec.sigma_wiebe_m_rel, "sigma_mass_rel": scale * spec.sigma_mass_rel}
+            **spec.scaled_sigmas(scale)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -234,12 +238,10 @@ class EngineDraws:
                                    self.added_inertia_kg_m2) for e, s in zip(self.engines, self.scales)]
 
     def record(self) -> dict:
+        per_point = [self.spec.scaled_sigmas(s) for s in self.scales]
         return {"target_cov_imep": self.spec.target_cov_imep, "draws": int(self.z.shape[0]),
                 "sigma_scale": [float(s) for s in self.scales],
-                "sigma_advance_deg": [s * self.spec.sigma_advance_deg for s in self.scales],
-                "sigma_duration_rel": [s * self.spec.sigma_duration_rel for s in self.scales],
-                "sigma_wiebe_m_rel": [s * self.spec.sigma_wiebe_m_rel for s in self.scales],
-                "sigma_mass_rel": [s * self.spec.sigma_mass_rel for s in self.scales],
+                **{k: [p[k] for p in per_point] for k in per_point[0]},
                 "model": "each draw's engine runs one drawn combustion cycle as its periodic cycle "
                          "(balancecam.variability.EngineDraws); Heywood (1988) §9.4 for the COV of IMEP"}
 

@@ -447,7 +447,7 @@ def hertz_point_pressure_cubed(normal_force_N, pitch_curvature_1_per_m, roller_r
     with :math:`D_x D_y = 4 k^{1/3} (6\mathcal{E} W R/(\pi E'))^{2/3}`, so
 
     .. math::
-        p_{max}^3 = rac{3\, W E'^2}{32\, \pi\, k\, \mathcal{E}^2 R^2},
+        p_{max}^3 = \frac{3\, W E'^2}{32\, \pi\, k\, \mathcal{E}^2 R^2},
 
     R the curvature sum's radius, k = α_r^{2/π}, 𝓔 = 1 + (π/2 − 1)/α_r,
     E' = 2E*; a constraint p ≤ L is then 1 − p³/L³ ≥ 0, linear in W, as the

@@ -51,7 +51,7 @@ from .. import constraints as cons, spring as sp
 from ..cam import PeriodicSpline
 from ..construction import construction_lift, construction_residuals
 from ..errors import UserError
-from ..mechanism import follower_effective_mass
+from ..mechanism import spring_follower_mass
 from .lift import LiftBasis
 
 SPRING_VARIABLES = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m", "preload_N")
@@ -207,9 +207,9 @@ def spring_quantities(x, env: Envelope, nominal_d: float):
     d, D, Na = x["wire_diameter_m"], x["mean_diameter_m"], x["active_coils"]
     k = env.rate_override_N_per_m if env.rate_override_N_per_m > 0 else sp.rate(d, D, Na, mat.shear_modulus_Pa)
     m_spring = sp.wire_mass(d, D, Na, mat.density_kg_m3)
-    m_end = sp.wire_mass(d, D, env.follower_end_coils, mat.density_kg_m3)
     strengths = sp.material_strengths(d, mat, nominal_diameter_m=nominal_d)
-    return {"rate": k, "spring_mass": m_spring, "mass": follower_effective_mass(env.follower_mass_kg, m_spring, m_end),
+    return {"rate": k, "spring_mass": m_spring,
+            "mass": spring_follower_mass(env.follower_mass_kg, d, D, Na, env.follower_end_coils, mat.density_kg_m3),
             "material": mat, **strengths}
 
 

@@ -23,7 +23,7 @@ from ..dynamics import periodic_speed
 from ..engine.model import run_engine
 from ..errors import UserError
 from ..flywheel import with_added_inertia
-from ..mechanism import follower_effective_mass, guide_friction_factor
+from ..mechanism import guide_friction_factor, spring_follower_mass
 from .bound import BoundResult, convex_bound, spring_energy_capacity
 from .spectral_bound import family_caps, spectral_bound
 from .config import VARIABLES, DesignConfig
@@ -194,9 +194,8 @@ def _bound(engine: EngineTorque, env: Envelope, variables: dict, settings: NLPSe
     kappa_max = float(guide_friction_factor(settings.lift_lower_m, env.guide_spacing_m, env.guide_overhang_m,
                                             env.mu_bushing, env.mu_guide))
     d, D, Na = v["wire_diameter_m"].upper, v["mean_diameter_m"].upper, v["active_coils"].upper
-    rho = sp.get_material(env.material).density_kg_m3
-    m_max = follower_effective_mass(env.follower_mass_kg, float(sp.wire_mass(d, D, Na, rho)),
-                                    float(sp.wire_mass(d, D, env.follower_end_coils, rho)))
+    m_max = float(spring_follower_mass(env.follower_mass_kg, d, D, Na, env.follower_end_coils,
+                                       sp.get_material(env.material).density_kg_m3))
     k_cap = 0.5 * m_max * (omega_max * tmax * r_max / g) ** 2
     I = engine.inertia_kg_m2 + env.added_inertia_kg_m2
     return convex_bound(engine.theta_rad, engine.torque(engine.omega_mean_rad_s), I, omega_max,

@@ -42,7 +42,7 @@ import numpy as np
 from .. import spring as sp
 from ..constraints import enabled
 from ..dynamics import cumulative_work
-from ..mechanism import follower_effective_mass, guide_friction_factor
+from ..mechanism import guide_friction_factor, spring_follower_mass
 
 
 @dataclasses.dataclass(frozen=True)
@@ -457,9 +457,8 @@ def family_caps(engine, env, variables: dict, settings) -> FamilyCaps:
     kappa = float(guide_friction_factor(s_lo, env.guide_spacing_m, env.guide_overhang_m, env.mu_bushing,
                                         env.mu_guide))
     d, D, Na = (val(k, "upper") for k in ("wire_diameter_m", "mean_diameter_m", "active_coils"))
-    rho = sp.get_material(env.material).density_kg_m3
-    m_max = follower_effective_mass(env.follower_mass_kg, float(sp.wire_mass(d, D, Na, rho)),
-                                    float(sp.wire_mass(d, D, env.follower_end_coils, rho)))
+    m_max = float(spring_follower_mass(env.follower_mass_kg, d, D, Na, env.follower_end_coils,
+                                       sp.get_material(env.material).density_kg_m3))
     n_cap = (hw.roller.static_rating_N / lim.roller_static_safety_factor
              if "max_roller_load_N" in names and lim.roller_static_safety_factor > 0 else math.inf)
     power = math.inf
