@@ -1104,6 +1104,9 @@ def solve_built(B, objective, settings: NLPSettings, label="nlp"):
     return sol, stats, seconds
 
 
+#: nlpsol's options for its derivative functions, and the names it generates them under.
+_DERIVATIVES = {"grad_f": "nlp_grad_f", "jac_g": "nlp_jac_g", "hess_lag": "nlp_hess_l"}
+
 _OK_STATUSES = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
 _INFEASIBLE_STATUSES = {"Infeasible_Problem_Detected", "Restoration_Failed", "Local_Infeasibility"}
 
@@ -1216,6 +1219,10 @@ class PreparedNLP:
                                      [out["variance_rad2_s2"], out["friction_loss_J_per_cycle"], g])
             opts = {**_ipopt_options(self.settings), **(WARM_START_OPTIONS if kind == "warm" else {}),
                     "iteration_callback": cb}
+            # the other configuration's derivative functions, generated from this same problem,
+            # instead of generating them again (most of the set-up; the same functions either way)
+            for other in self.solvers.values():
+                opts.update({option: other.get_function(name) for option, name in _DERIVATIVES.items()})
             t0 = time.perf_counter()
             self.solvers[kind] = ca.nlpsol(f"balancecam_{kind}", "ipopt",
                                            {"x": x, "f": self.built.objective, "g": g, "p": self.built.p}, opts)
