@@ -117,6 +117,9 @@ def _thesis_as_nlp(preload_at_zero_lift_N):
                             min_roller_life_h=0.0, roller_static_safety_factor=0.3, contact_safety_factor=0.5,
                             limit_margin=0.0)
     d["discrete"] = {"enabled": False}
+    # the NLP's grid on the construction's own 10° points (the construction does not depend on it, and
+    # the check's 0.5° engine is design-seed's): 6.7 s against 25 s on the shipped 2° grid, the same lift
+    d["solver"]["grid_step_deg"] = 10.0
     return problem_from_dict(data, name="thesis_as_nlp", path=path)
 
 
@@ -148,8 +151,12 @@ def test_construction_window_below_one_point_is_refused():
 
 def test_freeing_the_window_moves_it():
     # on the shipped gx120_construction envelope the optimiser moves the window away from
-    # the thesis' 12 values x 10° = 120° (results/gx120_construction_comparison/README.md: 72.9°)
-    problem = load_problem(PROBLEMS / "gx120_construction.toml")
+    # the thesis' 12 values x 10° = 120° (results/gx120_construction_comparison/README.md: 72.9° on the
+    # shipped 2° grid). Here on a 5° NLP grid and a 1° check (96.5°, 1.81 rad/s; a third of the time):
+    # the claims are the window's move, the band limit and the check, not the number
+    data = tomllib.loads((PROBLEMS / "gx120_construction.toml").read_text())
+    data["design"]["solver"].update(grid_step_deg=5.0, verify_step_deg=1.0)
+    problem = problem_from_dict(data, name="gx120_construction_5deg", path=PROBLEMS / "gx120_construction.toml")
     assert not problem.design.variables.smoothing_window_deg.fixed
     out = solve_problem(problem, progress=False)
     assert out.status == "optimal", out.nlp.conflicts

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from _coarse import VERY_COARSE, coarse_problem  # noqa: E402  (tests/_coarse.py)
+from _coarse import VERY_COARSE, coarse_problem, named_start  # noqa: E402  (tests/_coarse.py)
 from balancecam.optimize import nlp
 from balancecam.optimize.solve import nlp_inputs, solve_problem
 from balancecam.pipeline import solve_and_record
@@ -55,13 +55,15 @@ def test_added_mass_design_is_no_heavier_than_the_smoothest_mechanism_and_the_ve
     # it, so the added-mass optimum weighs at most as much (IPOPT's local optimum: 1e-3); the flywheel alone
     # is costed at the same target by the record, and the record's verdict names the lighter. The coarse NLP (4° against the check's 1°) is 0.3 % off
     # the check, so the solver's back-off is 1 % here (the shipped 2° grid agrees to 0.1 %: 0.2 %).
+    # Started from the smoothest mechanism's named values, the feasible point the claim compares with
+    # (44 iterations against 294 from the problem's own start, the same optimum to 1e-6)
     smooth = coarse_design.record
     target = 1.02 * smooth["metrics"]["residual_velocity_std_rad_s"]
     p = coarse_design.problem
     p = p.replace(design=dataclasses.replace(p.design, solver=dataclasses.replace(p.design.solver,
                                                                                   constraint_backoff=0.01)))
     p = _with_targets(_with_flywheel(p, 0.0, fixed=False), objective="added_mass", max_velocity_std_rad_s=target)
-    out, rec = solve_and_record(p, progress=False)
+    out, rec = solve_and_record(p, progress=False, init=named_start(coarse_design.outcome))
     assert out.status == "optimal"
     assert rec["all_constraints_satisfied"]
     assert rec["metrics"]["residual_velocity_std_rad_s"] <= target

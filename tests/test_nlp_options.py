@@ -14,9 +14,9 @@ import tomllib
 import numpy as np
 import pytest
 
-from _coarse import COARSE, PROBLEMS, VERY_COARSE, coarse_optimal_text, coarse_problem
+from _coarse import COARSE, PROBLEMS, VERY_COARSE, coarse_optimal_text, coarse_problem, named_start
 
-from balancecam.optimize.solve import solve_problem
+from balancecam.optimize.solve import neighbour_start, solve_problem
 from balancecam.problem import problem_from_dict
 
 
@@ -53,16 +53,18 @@ PRESSURE_LIMIT_DEG = 25.0
 
 
 @pytest.fixture(scope="module")
-def offset_solved():
+def offset_solved(coarse_design):
     # 4° grid: on the 8° one the offset follower's guide friction, which jumps where ṡ changes sign
-    # (tan ψ = −e/d ≠ 0 there), costs the NLP's quadrature 0.2 % of roller life, the size of the back-off
+    # (tan ψ = −e/d ≠ 0 there), costs the NLP's quadrature 0.2 % of roller life, the size of the back-off.
+    # Started from the radial coarse design (its named values; 112 iterations against 408 from the
+    # problem's own start): the claims are about the optimum's geometry, not the path to it
     text = coarse_optimal_text(COARSE)
     assert text.count("[mechanism.cam]\n") == 1
     text = text.replace("[mechanism.cam]\n", f"[mechanism.cam]\noffset_m = {OFFSET_M}\n")
     assert text.count("max_pressure_angle_deg = 30.0") == 1
     text = text.replace("max_pressure_angle_deg = 30.0", f"max_pressure_angle_deg = {PRESSURE_LIMIT_DEG}")
     problem = problem_from_dict(tomllib.loads(text), name="coarse_offset", path=PROBLEMS / "gx120_optimal.toml")
-    out = solve_problem(problem, progress=False)
+    out = solve_problem(problem, progress=False, init=named_start(coarse_design.outcome))
     assert out.status == "optimal", out.nlp.solver_status
     return problem, out
 
@@ -189,10 +191,12 @@ WEIGHTS = (0.0, 0.1, 0.3)   # rad/s per J: 0.1 × 2.8 J is 40 % of the 0.73 rad/
 
 @pytest.fixture(scope="module")
 def weighted():
+    # each weight from the previous weight's optimum, as the Pareto sweep continues along its front
+    # (14 s against 24 s from the problem's own start; the same optima to 1e-7)
     out = []
     for w in WEIGHTS:
         p = coarse_problem(VERY_COARSE, name=f"coarse_friction_{w:g}", solver__friction_weight_rad_s_per_J=w)
-        r = solve_problem(p, progress=False)
+        r = solve_problem(p, progress=False, init=neighbour_start(out[-1]) if out else None)
         assert r.status == "optimal", (w, r.nlp.solver_status)
         out.append(r)
     return out
