@@ -10,7 +10,7 @@ import pytest
 
 from balancecam.cam import smoothing_factor
 from balancecam.optimize.lift import LiftBasis, NodeLift, fit_nodes
-from _coarse import coarse_problem  # tests/_coarse.py
+from _coarse import VERY_COARSE, coarse_problem  # tests/_coarse.py
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 
@@ -190,11 +190,13 @@ def test_same_input_same_design():
 
 def test_robust_design_checks_every_operating_point_and_phase():
     # Two speeds × ±4° of cam phase, worst case. Every scenario's NLP figure must
-    # match its own independent re-simulation (2 %), the main evaluation is the
-    # first speed at nominal phase, and the worst case covers all scenarios.
+    # match its own independent re-simulation (2 %: the 8° NLP grid against the 1° check, 1.1 %
+    # measured), the main evaluation is the first speed at nominal phase, and the worst case covers all
+    # scenarios.
     from balancecam.optimize.solve import solve_problem
 
-    p = coarse_problem(robust__objective="worst-case", robust__phase_tolerance_deg=4.0, robust__phase_points=3)
+    p = coarse_problem(VERY_COARSE, robust__objective="worst-case", robust__phase_tolerance_deg=4.0,
+                       robust__phase_points=3)
     data = {"speed_rpm": 1300.0}, {"speed_rpm": 1700.0}
     from balancecam.config.design import ScenarioConfig
     p = p.replace(design=dataclasses.replace(p.design, scenarios=tuple(ScenarioConfig(**d) for d in data)))

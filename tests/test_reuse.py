@@ -77,13 +77,15 @@ def test_warm_prepared_candidate_equals_a_fresh_cold_solve(continuous, monkeypat
 
 def test_budget_as_parameter_equals_budget_as_number(continuous, monkeypatch):
     # the Pareto ε budget as an NLP parameter (tightened by the numeric rule before it is handed
-    # over) gives the design of the NLP with the number written into its row
+    # over) gives the design of the NLP with the number written into its row. Both start from the
+    # continuous optimum's named values (neither NLP has its structure, so its primal-dual start is
+    # not used): one start, two NLPs
     eps = 0.5 * continuous.evaluation.metrics["friction_loss_J_per_cycle"]
     p = coarse_problem()
-    as_parameter = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps},
-                                 init=neighbour_start(continuous))
+    start = {k: v for k, v in neighbour_start(continuous).items() if k != "nlp_start"}
+    as_parameter = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps}, init=start)
     monkeypatch.setattr(solve_mod, "PARAMETER_KEYS", {})
-    as_number = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps})
+    as_number = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps}, init=start)
     assert as_parameter.status == as_number.status == "optimal"
     np.testing.assert_allclose(as_parameter.nlp.objective, as_number.nlp.objective, rtol=1e-6)
     f_par = as_parameter.nlp.out["friction_loss_J_per_cycle"]
