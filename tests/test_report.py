@@ -7,8 +7,10 @@ from pathlib import Path
 
 import pytest
 
+from balancecam import record
 from balancecam import spring as sp
 from balancecam.cli import main as balancecam
+from balancecam.errors import UserError
 from balancecam.problem import load_problem
 from balancecam.report import allowable_force, constraint_margin, write_report
 
@@ -199,3 +201,38 @@ def test_report_needs_only_the_folder(tmp_path):
     prob.unlink()
     write_report(out, html=False)
     assert (out / "report.md").read_text() == before
+
+
+def test_a_version_1_folder_reads_as_the_current_layout(tmp_path):
+    # issue 26 item 5: design.json carries schema_version, and a record written before it (version 1) is
+    # brought to the current layout as it is read (record.migrate), so the readers know one layout.
+    # Second way: the version-1 folder's report is the current folder's, byte for byte
+    prob = tmp_path / "seed.toml"
+    prob.write_text((PROBLEMS / "gx120_seed_design.toml").read_text())
+    out = tmp_path / "seed"
+    assert balancecam(["design-seed", str(prob), "--out", str(out)]) == 0
+    current = json.loads((out / "design.json").read_text())
+    assert current["schema_version"] == record.SCHEMA_VERSION == 2
+    assert record.read_design_json(out) == current               # the current layout is read as written
+    before = (out / "report.md").read_text()
+    old = {k: v for k, v in current.items() if k not in ("schema_version", "problem_summary")}
+    (out / "design.json").write_text(json.dumps(old))
+    assert record.read_design_json(out) == current               # the summary read back from the problem file
+    write_report(out, html=False)
+    assert (out / "report.md").read_text() == before
+    # version 1's other layouts, by hand: a bare slack and a capping bound without its key
+    v1 = {"conflicts": {"surge": 0.25, "pressure": {"slack": 0.5, "value": 31.0}},
+          "variables_at_bounds": {"wire_diameter_m": {"at": "upper", "bound": 0.0095},
+                                  "base_radius_m": {"at": "lower", "bound": 0.04, "key": "mechanism.cam.x"}}}
+    got = record.migrate(v1, "design.json")
+    assert got["conflicts"] == {"surge": {"slack": 0.25}, "pressure": {"slack": 0.5, "value": 31.0}}
+    assert got["variables_at_bounds"] == {
+        "wire_diameter_m": {"at": "upper", "bound": 0.0095, "key": "design.variables.wire_diameter_m.upper"},
+        "base_radius_m": {"at": "lower", "bound": 0.04, "key": "mechanism.cam.x"}}
+    assert got["schema_version"] == 2 and "problem_summary" not in got and "schema_version" not in v1
+    # a newer layout, or no version number, is refused in one line naming the key
+    for bad, word in ((3, "newer than this balancecam"), ("2", "whole number"), (0, "whole number"),
+                      (True, "whole number")):
+        (out / "design.json").write_text(json.dumps({**current, "schema_version": bad}))
+        with pytest.raises(UserError, match=rf"design\.json: schema_version.*{word}"):
+            record.read_design_json(out)

@@ -38,11 +38,11 @@ from .errors import ProblemError, UserError
 from .config.design import BackoffConfig
 from .optimize.nextsize import next_sizes
 from .optimize.solve import neighbour_start
-from .output import result_dir, write_json
+from .output import result_dir
 from .pipeline import as_built_check, discrete_design, solve_and_record, write_discrete_csv
 from .problem import load_problem
 from .phasing import phase_record
-from .record import velocity_table, write_design
+from .record import velocity_table, write_design, write_record
 from .report import design_verdict, write_report
 
 
@@ -137,7 +137,7 @@ class Design:
                              plots=not slim, cut_files=not slim,
                              as_built_rows=None if slim else self.as_built_rows)
             else:
-                write_json(tmp / "design.json", self.record)
+                write_record(tmp, self.record)
             if self.search is not None:
                 write_discrete_csv(tmp / "discrete.csv", self.search.candidates)
             write_report(tmp, html=not slim)

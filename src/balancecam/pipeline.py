@@ -19,8 +19,7 @@ from .optimize.discrete import discrete_search
 from .optimize.lift import ConstructionLift
 from .optimize.nextsize import bound_key
 from .optimize.solve import operating_engines, operating_points, solve_problem
-from . import __version__
-from .record import design_record, problem_summary
+from .record import design_record, record_header
 from .variability import engine_draws
 
 
@@ -50,8 +49,7 @@ def record_of(problem, out):
                        "limit and the excess, in the constraint's unit")
         else:
             message = f"IPOPT did not converge: {res.solver_status}"
-        return {"problem": problem.name, "problem_file": str(problem.path) if problem.path else None,
-                "problem_summary": problem_summary(problem), "status": out.status, "kind": "precheck" if precheck else "nlp", "balancecam_version": __version__,
+        return {**record_header(problem, status=out.status, kind="precheck" if precheck else "nlp"),
                 "solver": solver, "bound": bound, "conflicts": out.conflicts, "message": message}
     x = res.x
     window = float(x["smoothing_window_deg"][0])

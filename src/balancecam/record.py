@@ -1,7 +1,11 @@
 """Writing a design folder: design.json, profile.csv, velocity.csv, cut files, plots.
 
 The same format is written by ``design-seed``, ``solve`` and each ``pareto``
-point, and read back by ``export`` and ``evaluate``.
+point, and read back by ``export``, ``evaluate`` and ``report``. ``design.json``
+is written by :func:`write_record` only and read by :func:`read_design_json`
+only; it carries :data:`SCHEMA_VERSION`, and a record of an earlier layout is
+brought to the current one by :func:`migrate` as it is read, so the readers
+know one layout.
 """
 
 from __future__ import annotations
@@ -23,9 +27,29 @@ from .export import export_cam
 from .export_writers import write_cam_png
 from .flywheel_study import plot_transients
 from .output import write_csv, write_json, write_rows_csv
+from .problem import load_problem
 
 VELOCITY_COLUMNS = ("crank_angle_deg", "engine_torque_Nm", "mechanism_torque_Nm", "omega_stock_rad_s",
                     "omega_balanced_rad_s")
+
+
+#: design.json's layout. 1: the records written before the layout was versioned (no ``schema_version``
+#: key; a conflict could be a bare slack, a capping bound could name no key, the problem's summary was
+#: only in its file); 2: ``schema_version``, ``problem_summary``, conflicts as objects, every capping
+#: bound with its key.
+SCHEMA_VERSION = 2
+
+
+def record_header(problem, *, status: str, kind: str) -> dict:
+    """The keys every design record starts with: the problem, its summary, status, kind and the versions."""
+    return {"problem": problem.name, "problem_file": str(problem.path) if problem.path else None,
+            "problem_summary": problem_summary(problem), "status": status, "kind": kind,
+            "balancecam_version": __version__, "schema_version": SCHEMA_VERSION}
+
+
+def write_record(folder: Path, record: dict) -> None:
+    """``folder/design.json`` (the one writer of the file; its layout is :data:`SCHEMA_VERSION`'s)."""
+    write_json(Path(folder) / "design.json", record)
 
 
 def design_record(problem, mech, ev, *, status, kind, solver=None, lower_bound=None, verification=None,
@@ -69,12 +93,7 @@ def design_record(problem, mech, ev, *, status, kind, solver=None, lower_bound=N
     }
     eng = problem.engine
     record = {
-        "problem": problem.name,
-        "problem_file": str(problem.path) if problem.path else None,
-        "problem_summary": problem_summary(problem),
-        "status": status,
-        "kind": kind,
-        "balancecam_version": __version__,
+        **record_header(problem, status=status, kind=kind),
         "metrics": metrics,
         "spring": ev.spring,
         "cam": {**ev.cam, "bore_diameter_m": problem.mechanism.cam.bore_diameter_m,
@@ -194,7 +213,7 @@ def write_design(out: Path, problem, mech, ev, record: dict, *, plots: bool = Tr
     if record.get("process_choice"):
         files += write_processes(out, record["process_choice"], plots=plots)
     record["files"] = sorted(set(files + ["design.json"]))
-    write_json(out / "design.json", record)
+    write_record(out, record)
     return record["files"]
 
 
@@ -390,6 +409,7 @@ def read_design_json(folder) -> dict:
     if not isinstance(record, dict):
         raise UserError(f"{path}: must hold a JSON object with \"cam\" and \"spring\" sections, "
                         f"not a {type(record).__name__}")
+    record = migrate(record, path)
     for name in ("cam", "spring"):
         if name not in record or record[name] is None:
             continue
@@ -421,6 +441,54 @@ def read_design_json(folder) -> dict:
         if max(abs(v) for v in nodes) > 0.5:
             raise UserError(f"{path}: variables.lift_nodes_m: a lift above 0.5 m; values are in metres")
     return record
+
+
+def migrate(record: dict, path) -> dict:
+    """``record`` in the layout of :data:`SCHEMA_VERSION`, from the layout its ``schema_version`` names.
+
+    Version 1 (no ``schema_version``) to 2: a conflict that is a bare number is the relaxed NLP's slack
+    (``{"slack": value}``); a capping bound without its key is held by the variable's own bound
+    (``design.variables.<name>.<lower|upper>``); the ``problem_summary`` is read from the problem file
+    where that can still be read (else the record has none, and the report leaves those rows out).
+
+    Raises
+    ------
+    UserError
+        A ``schema_version`` that is not a whole number from 1, or one newer than this balancecam reads.
+    """
+    version = record.get("schema_version", 1)
+    if isinstance(version, bool) or not isinstance(version, int) or version < 1:
+        raise UserError(f"{path}: schema_version: {version!r} must be a whole number from 1 to {SCHEMA_VERSION}")
+    if version > SCHEMA_VERSION:
+        raise UserError(f"{path}: schema_version {version} is newer than this balancecam ({__version__}) reads "
+                        f"(up to {SCHEMA_VERSION}); write the folder again with this version, or update balancecam")
+    if version == SCHEMA_VERSION:
+        return record
+    record = dict(record)
+    conflicts = record.get("conflicts")
+    if isinstance(conflicts, dict):
+        record["conflicts"] = {g: item if isinstance(item, dict) else {"slack": item} for g, item in conflicts.items()}
+    capped = record.get("variables_at_bounds")
+    if isinstance(capped, dict):
+        record["variables_at_bounds"] = {
+            k: {**v, "key": v.get("key") or f"design.variables.{k}.{'lower' if v.get('at') == 'lower' else 'upper'}"}
+            if isinstance(v, dict) else v for k, v in capped.items()}
+    if record.get("problem_summary") is None:
+        summary = _summary_from_file(record.get("problem_file"))
+        if summary is not None:
+            record["problem_summary"] = summary
+    record["schema_version"] = SCHEMA_VERSION
+    return record
+
+
+def _summary_from_file(path) -> dict | None:
+    """The problem summary of a version-1 record, from its problem file (None: gone or unreadable)."""
+    if not isinstance(path, str) or not path or not Path(path).is_file():
+        return None
+    try:
+        return problem_summary(load_problem(path))
+    except UserError:
+        return None
 
 
 RATE_RTOL = 1e-6

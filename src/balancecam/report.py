@@ -26,10 +26,9 @@ import numpy as np
 
 from ._plotting import pyplot
 from .constraints import BY_NAME
-from .errors import ProblemError, UserError
+from .errors import UserError
 from .output import result_dir
-from .problem import load_problem
-from .record import check_reportable, problem_summary, read_design_json
+from .record import check_reportable, read_design_json
 
 # (key, label, scale, unit) for the spring table; scale turns SI into the shown unit
 SPRING_ROWS = (
@@ -98,8 +97,6 @@ def conflict_rows(conflicts: dict) -> list[tuple[str, str, str, str]]:
     """
     rows = []
     for group, item in conflicts.items():
-        if not isinstance(item, dict):   # a record written before the conflicts were checked
-            item = {"slack": item}
         if item.get("value") is None:
             rows.append((group, "n/a", "n/a", f"slack {_fmt(item.get('slack'))} (row units)"))
             continue
@@ -251,9 +248,8 @@ def capping_line(record: dict) -> str | None:
           for k, v in (record.get("variables_at_bounds") or {}).items()]
     if not at:
         return None
-    # older records name no key: the variable's own bound
-    line = ("Capped by: " + "; ".join(f"{k} at its {side} bound {_si(k, v.get('bound'))} "
-                                      f"({v.get('key') or f'design.variables.{k}.{side}'})" for k, side, v in at)
+    line = ("Capped by: " + "; ".join(f"{k} at its {side} bound {_si(k, v.get('bound'))} ({v['key']})"
+                                      for k, side, v in at)
             + ". The optimum presses on these: a wider bound would give more.")
     tried = record.get("next_size")
     if tried:
@@ -765,13 +761,11 @@ def _solver_blocks(blocks, r):
 
 def _problem_info(record: dict) -> dict:
     """Description and envelope rows from the record's ``problem_summary``
-    (:func:`balancecam.record.problem_summary`); a folder written before the record carried it is read
-    from its problem file, when that can still be read."""
+    (:func:`balancecam.record.problem_summary`; :func:`balancecam.record.migrate` reads it from the problem
+    file of a record written before records carried it, where that file can still be read)."""
     summary = record.get("problem_summary")
     if summary is None:
-        summary = _summary_from_file(record.get("problem_file"))
-        if summary is None:
-            return {}
+        return {}
     rows = []
     f = summary.get("follower")
     if f is not None:
@@ -790,16 +784,6 @@ def _problem_info(record: dict) -> dict:
         rows.append(("free design variables",
                      ", ".join(summary["free_variables"]) + f", {summary['lift_nodes']} lift nodes"))
     return {"description": summary.get("description"), "rows": rows}
-
-
-def _summary_from_file(path) -> dict | None:
-    """The problem summary of an older record, from its problem file (None: gone or unreadable)."""
-    if not path or not Path(path).is_file():
-        return None
-    try:
-        return problem_summary(load_problem(path))
-    except (ProblemError, UserError):
-        return None
 
 
 def _md_cell(s) -> str:

@@ -15,9 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ProblemError, UserError
-from ..output import write_json
 from ..problem import has_design_variables, load_problem
-from ..record import write_design
+from ..record import write_design, write_record
 from ..report import write_report
 from ..seed import seed_design
 from ..optimize.front import front_std_at, point_values
@@ -40,7 +39,7 @@ def design_files(design, html: bool = True) -> dict:
         if mechanism is not None:
             write_design(tmp, problem, mechanism, evaluation, record)
         else:
-            write_json(tmp / "design.json", record)
+            write_record(tmp, record)
         write_report(tmp, html=html)
         return {p.name: p.read_bytes() for p in sorted(tmp.iterdir()) if p.is_file()}
 
