@@ -240,7 +240,7 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
     matplotlib.use("Agg")
     from matplotlib.backends.backend_pdf import PdfPages  # lazy: heavy, only plotting needs it
     from matplotlib.figure import Figure  # lazy: heavy, only plotting needs it
-    from matplotlib.patches import FancyArrowPatch, Rectangle  # lazy: heavy, only plotting needs it
+    from matplotlib.patches import Rectangle  # lazy: heavy, only plotting needs it
 
     out = Path(out_dir)
     if process is not None and not isinstance(process, str):
@@ -268,16 +268,11 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
     ax.set_xlim(0.0, W)
     ax.set_ylim(0.0, H)
     ax.set_axis_off()
-    thick, thin = 0.5 * _PT, 0.25 * _PT
-    fs = lambda h_mm: h_mm * _PT  # noqa: E731  font size [pt] of an em of h_mm (cap height about 0.7 h)
-    arrow = dict(lw=thin, color="k", shrinkA=0, shrinkB=0, mutation_scale=7)
-
     # frame (ISO 5457) and title block (ISO 7200)
     fx0, fy0, fx1, fy1 = _MARGIN_LEFT, _MARGIN, W - _MARGIN, H - _MARGIN
     ax.add_patch(Rectangle((fx0, fy0), fx1 - fx0, fy1 - fy0, fill=False, lw=0.7 * _PT))
     tw, th = TITLE_BLOCK_MM
     tx0, ty0 = fx1 - tw, fy0
-
     # the plate's centre: the area above the title block, left of the cam data table
     side_w = (t_mm or 10.0) * k
     area_x0, area_x1 = fx0, fx1 - _TABLE_W
@@ -285,182 +280,18 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
     view_w = _LEFT + 2.0 * r_out * k + _RIGHT + side_w
     cx = area_x0 + 0.5 * (area_x1 - area_x0 - view_w) + _LEFT + r_out * k
     cy = 0.5 * (area_y0 + area_y1)
-    P = lambda x, y: (cx + k * x, cy + k * y)  # noqa: E731  part mm (cam frame) -> sheet mm
+    sh = _Sheet(ax, k, cx, cy, r_out)
 
-    # centre lines (thin chain), outline (thick), bore and keyway (thick), 0° mark
-    ext = r_out * k + 5.0
-    for dx, dy in ((1, 0), (0, 1)):
-        ax.plot([cx - dx * ext, cx + dx * ext], [cy - dy * ext, cy + dy * ext], color="k", lw=thin,
-                ls=(0, (12, 3, 2, 3)))
-    o = np.vstack([drawing.outline_mm, drawing.outline_mm[:1]])
-    ax.plot(cx + k * o[:, 0], cy + k * o[:, 1], color="k", lw=thick)
-    hub = _hub_points(drawing.bore_radius_mm, kw, kd, key_angle)
-    hub = np.vstack([hub, hub[:1]])
-    ax.plot(cx + k * hub[:, 0], cy + k * hub[:, 1], color="k", lw=thick)
-    for x1, y1, x2, y2 in drawing.marks_mm:
-        ax.plot([cx + k * x1, cx + k * x2], [cy + k * y1, cy + k * y2], color="k", lw=0.35 * _PT)
-
-    def polar_deg(x, y):
-        return math.degrees(math.atan2(y, x))
-
-    def leader(xy_part, text, angle_deg, radial_from_centre=False):
-        """A leader from a point of the part to a short text outside the plate."""
-        a = math.radians(angle_deg)
-        px, py = P(*xy_part)
-        if radial_from_centre:
-            ax.annotate("", xy=(px, py), xytext=(cx, cy), arrowprops=dict(arrowstyle="-|>", **arrow))
-        rad = r_out * k + 8.0
-        ex, ey = cx + rad * math.cos(a), cy + rad * math.sin(a)
-        right = math.cos(a) >= 0
-        shelf = 3.0 if right else -3.0
-        ax.annotate("", xy=(px, py), xytext=(ex, ey), arrowprops=dict(arrowstyle="-|>", **arrow))
-        ax.plot([ex, ex + shelf], [ey, ey], color="k", lw=thin)
-        ax.text(ex + shelf + (0.8 if right else -0.8), ey, text, fontsize=fs(3.5), ha="left" if right else "right",
-                va="center")
-
-    used = []
-
-    def free_angle(a):
-        """A leader angle at least 28° from those used (and from the 0° mark and the rotation arrow)."""
-        for step in (0, 28, -28, 56, -56, 84, -84, 112, -112, 140, -140, 168):
-            b = a + step
-            if all(abs(math.remainder(b - u, 360.0)) >= 28.0 for u in used + [0.0, 90.0]):
-                used.append(b)
-                return b
-        used.append(a)
-        return a
-
-    rmax, rmin = feat["max"], feat["min"]
-    crank_of = lambda x, y: (polar_deg(x, y) % 360.0) * gear_ratio  # noqa: E731
-    leader(rmax[1:], f"R{rmax[0]:.2f} max", free_angle(polar_deg(*rmax[1:])), radial_from_centre=True)
-    leader(rmin[1:], f"R{rmin[0]:.2f} min", free_angle(polar_deg(*rmin[1:])), radial_from_centre=True)
-    if feat["convex"] is not None:
-        v, x, y = feat["convex"]
-        leader((x, y), f"ρ {v:.2f} min convex", free_angle(polar_deg(x, y)))
-    if feat["concave"] is not None:
-        v, x, y = feat["concave"]
-        leader((x, y), f"ρ {v:.2f} min concave", free_angle(polar_deg(x, y)))
-    # bore (diameter through the centre) and keyway
-    b_ang = free_angle(225.0)
-    bx, by = drawing.bore_radius_mm * math.cos(math.radians(b_ang)), drawing.bore_radius_mm * math.sin(math.radians(b_ang))
-    ax.annotate("", xy=P(bx, by), xytext=P(-bx, -by), arrowprops=dict(arrowstyle="<|-|>", **arrow))
-    leader((bx, by), f"Ø{bore_d:.2f} H7", b_ang)
-    ax.text(*P(-bx * 0.5 - 1.0, -by * 0.5 + 1.0), "A", fontsize=fs(3.5), ha="center", va="center",
-            bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="k", lw=thin))
-    if kw > 0 and kd > 0:
-        kx = (drawing.bore_radius_mm + kd) * math.cos(key_angle + 0.25 * kw / drawing.bore_radius_mm)
-        ky = (drawing.bore_radius_mm + kd) * math.sin(key_angle + 0.25 * kw / drawing.bore_radius_mm)
-        leader((kx, ky), f"keyway {kw:g} JS9\n× {bore_d + kd:.2f} +0.1", free_angle(math.degrees(key_angle) - 40.0))
-    # the hub screws' clearance holes: circles with centre marks on a chain-line bolt circle, one callout
-    # and the dowels' reamed holes after them, with their own callout
-    n_screw = int(drawing.info.get("hub_holes", len(drawing.holes_mm)))
-    groups = [(drawing.holes_mm[:n_screw], drawing.info.get("hub_hole_circle_radius_mm", 0.0),
-               "THRU ({})".format(drawing.info.get("hub_screw_thread") or "screw")),
-              (drawing.holes_mm[n_screw:], drawing.info.get("hub_dowel_circle_radius_mm", 0.0),
-               "H7 THRU (hardened dowel, m6)")]
-    t = np.linspace(0.0, 2.0 * math.pi, 181)
-    for holes, rc, what in groups:
-        if not holes:
-            continue
-        ax.plot(cx + k * rc * np.cos(t), cy + k * rc * np.sin(t), color="k", lw=thin, ls=(0, (12, 3, 2, 3)))
-        for x, y, d in holes:
-            ax.plot(cx + k * (x + 0.5 * d * np.cos(t)), cy + k * (y + 0.5 * d * np.sin(t)), color="k", lw=thick)
-            for ux, uy in ((1.0, 0.0), (0.0, 1.0)):
-                ax.plot([cx + k * (x - 0.7 * d * ux), cx + k * (x + 0.7 * d * ux)],
-                        [cy + k * (y - 0.7 * d * uy), cy + k * (y + 0.7 * d * uy)], color="k", lw=thin)
-        x, y, d = holes[0]
-        a = math.atan2(y, x)
-        leader((x + 0.5 * d * math.cos(a), y + 0.5 * d * math.sin(a)),
-               f"{len(holes)}× Ø{d:g} {what}\nEQ SP, PCD Ø{2.0 * rc:g}\n"
-               f"{math.degrees(a - key_angle):g}° from keyway", free_angle(math.degrees(a)))
-    # 0° mark and rotation arrow
-    mx, my = P(r_out + 1.0 / k, 0.0)
-    ax.text(mx + 0.5, my + 0.8, "0°", fontsize=fs(3.5), ha="left", va="bottom", fontweight="bold")
-    rr = r_out * k + 5.0
-    a0, a1 = math.radians(120.0), math.radians(100.0)
-    ax.add_patch(FancyArrowPatch((cx + rr * math.cos(a0), cy + rr * math.sin(a0)),
-                                 (cx + rr * math.cos(a1), cy + rr * math.sin(a1)),
-                                 connectionstyle="arc3,rad=-0.1", arrowstyle="-|>", mutation_scale=10, lw=thick,
-                                 color="k"))
-    ax.text(cx + rr * math.cos(a0) - 1.0, cy + rr * math.sin(a0) + 1.0, "CW", fontsize=fs(3.5), ha="right",
-            va="bottom", fontweight="bold")
-
-    # side view with the thickness
-    ys = k * drawing.outline_mm[:, 1]
-    sx0 = cx + r_out * k + _RIGHT
-    if t_mm is not None:
-        ax.add_patch(Rectangle((sx0, cy + ys.min()), t_mm * k, ys.max() - ys.min(), fill=False, lw=thick))
-        hidden = [-drawing.bore_radius_mm, drawing.bore_radius_mm]
-        hidden += [y + sgn * 0.5 * d for _, y, d in drawing.holes_mm for sgn in (-1.0, 1.0)]
-        for yy in sorted(set(round(v, 6) for v in hidden)):
-            ax.plot([sx0, sx0 + t_mm * k], [cy + k * yy] * 2, color="k", lw=thin, ls=(0, (3, 1.5)))
-        ax.plot([sx0 - 4.0, sx0 + t_mm * k + 4.0], [cy, cy], color="k", lw=thin, ls=(0, (12, 3, 2, 3)))
-        dy = cy + ys.max() + 6.0
-        ax.annotate("", xy=(sx0, dy), xytext=(sx0 + t_mm * k, dy), arrowprops=dict(arrowstyle="<|-|>", **arrow))
-        for xx in (sx0, sx0 + t_mm * k):
-            ax.plot([xx, xx], [cy + ys.max() + 1.0, dy + 2.0], color="k", lw=thin)
-        ax.text(sx0 + 0.5 * t_mm * k, dy + 1.2, f"{t_mm:g}", fontsize=fs(3.5), ha="center", va="bottom")
-
-    # cam data table, right column above the title block
-    conv = "none" if feat["convex"] is None else f"{feat['convex'][0]:.2f}"
-    conc = "none (no concave part)" if feat["concave"] is None else f"{feat['concave'][0]:.2f}"
-    data = [
-        ("CAM DATA", ""),
-        ("0° mark", "crank 0 = TDC, start of intake"),
-        ("rotation (this face)", "clockwise"),
-        ("gear ratio", f"{gear_ratio:g}:1 (crank : cam)"),
-        ("follower", "translating roller" + (f", offset {offset * 1e3:.2f}" if offset else ", radial")),
-        ("roller radius", f"{roller_radius * 1e3:.2f}"),
-        ("prime circle R0", f"{base_radius * 1e3:.2f} (pitch radius, lift 0)"),
-        ("base circle Rb", f"{rmin[0]:.2f} at crank {crank_of(*rmin[1:]):.1f}°"),
-        ("largest radius", f"{rmax[0]:.2f} at crank {crank_of(*rmax[1:]):.1f}°"),
-        ("min convex ρ", conv),
-        ("min concave ρ", conc),
-        ("outline (cam.dxf)", _outline_text(drawing)),
-        ("lift table", "profile.csv (1° steps)"),
-    ]
-    dx0, dy1 = fx1 - _TABLE_W, fy1
-    rh_d = 5.0
-    for i, (a_, b_) in enumerate(data):
-        y = dy1 - (i + 1) * rh_d
-        ax.add_patch(Rectangle((dx0, y), _TABLE_W, rh_d, fill=False, lw=thin))
-        if i == 0:
-            ax.text(dx0 + 1.5, y + 0.5 * rh_d, a_, fontsize=fs(3.5), ha="left", va="center", fontweight="bold")
-            continue
-        ax.plot([dx0 + 30.0] * 2, [y, y + rh_d], color="k", lw=thin)
-        ax.text(dx0 + 1.5, y + 0.5 * rh_d, a_, fontsize=fs(2.8), ha="left", va="center")
-        ax.text(dx0 + 31.5, y + 0.5 * rh_d, b_, fontsize=fs(2.8), ha="left", va="center")
-
-    # notes, left of the title block, wrapped to its width and spaced to its height
+    _plate_view(sh, drawing, kw, kd, key_angle)
+    _plate_leaders(sh, feat, drawing, bore_d, kw, kd, key_angle)
+    _hole_circles(sh, drawing, key_angle)
+    _rotation_marks(sh)
+    _side_view(sh, drawing, t_mm)
+    _cam_data_table(ax, (fx1, fy1), feat, drawing, base_radius, roller_radius, offset, gear_ratio)
     thick_text = f"{t_mm:g} mm" if t_mm is not None else "to be specified"
-    note5 = f"Process: {process_text}." + (f" {process_note.strip()}" if process_note and process_note.strip() else "")
-    notes = [
-        f"Dimensions in mm. General tolerances {GENERAL_TOLERANCE}.",
-        f"Cam track: profile {profile_tolerance_mm:g} to A (ISO 1101); contour = cam.dxf layer CUT "
-        f"({_outline_text(drawing)}, within {drawing.deviation_mm:.3f}).",
-        f"Track square to the face within 0.02; track Ra {ra_um:g} µm.",
-        _edge_note(track_chamfer_m) + " Engrave 0° mark (cam.dxf layer MARK), 0.2 deep.",
-        note5,
-    ]
-    nx, ny = fx0 + 3.0, fy0 + th - 3.0
-    width_chars = max(30, int((tx0 - nx - 2.0) / 1.75))
-    lines = ["NOTES"]
-    for i, note in enumerate(notes):
-        wrapped = textwrap.wrap(f"{i + 1}. {note}", width=width_chars, subsequent_indent="   ")
-        lines += wrapped
-    spacing = min(4.9, (th - 8.5) / max(1, len(lines) - 1))
-    size = min(3.0, 0.62 * spacing)
-    for i, line in enumerate(lines):
-        ax.text(nx, ny - i * spacing, line, fontsize=fs(size), ha="left", va="top",
-                fontweight="bold" if i == 0 else "normal")
-
-    # title block grid
-    ax.add_patch(Rectangle((tx0, ty0), tw, th, fill=False, lw=0.7 * _PT))
-    # the problem file as the user names it: its name (a drawing travels; the absolute path is the writer's machine)
-    src = Path(str(source)).name if source else "n/a"
-    if len(src) > 70:
-        src = "…" + src[-69:]
-    rows = [
+    lines = _notes(ax, (fx0, fy0, tx0, th), drawing, profile_tolerance_mm, ra_um, track_chamfer_m, process_text,
+                   process_note)
+    _title_block(ax, (tx0, ty0, tw, th), [
         [("title", part, 180.0)],
         [("material", mat_name, 135.0), ("thickness", thick_text, 45.0)],
         [("hardness", hardness, 60.0), ("general tolerances", GENERAL_TOLERANCE, 60.0),
@@ -469,20 +300,11 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
          ("track finish", f"Ra {ra_um:g} µm", 60.0)],
         [("scale", f"1:{scale:g}", 25.0), ("sheet", f"{sheet} landscape", 30.0), ("date", date.isoformat(), 30.0),
          ("drawn", f"balancecam {__version__}", 40.0), ("checked", "", 27.5), ("approved", "", 27.5)],
-        [("source problem", src, 180.0)],
-    ]
-    rh = th / len(rows)
-    for j, row in enumerate(rows):
-        y1 = ty0 + th - j * rh
-        x = tx0
-        for label, value, width in row:
-            ax.add_patch(Rectangle((x, y1 - rh), width, rh, fill=False, lw=thin))
-            ax.text(x + 1.2, y1 - 0.8, label, fontsize=fs(2.0), ha="left", va="top", color="0.3")
-            ax.text(x + 1.2, y1 - rh + 1.3, value, fontsize=fs(4.2 if j == 0 else 3.2), ha="left", va="bottom",
-                    fontweight="bold" if j == 0 else "normal")
-            x += width
+        [("source problem", _source_name(source), 180.0)],
+    ])
 
     files = []
+    rmax, rmin = feat["max"], feat["min"]
     pdf = out / f"{stem}.pdf"
     meta = {"Title": part, "Creator": f"balancecam {__version__}", "Subject": f"cam plate, sheet {sheet}, 1:{scale:g}"}
     with matplotlib.rc_context({"pdf.fonttype": 42, "svg.fonttype": "path"}):
@@ -504,6 +326,252 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
                               "min_concave_curvature_radius": None if feat["concave"] is None else feat["concave"][0]},
             "profile_tolerance_mm": profile_tolerance_mm, "general_tolerance": GENERAL_TOLERANCE,
             "process": process_text, "process_note": process_note, "finish_ra_um": ra_um, "notes": lines}
+
+
+_THICK, _THIN = 0.5 * _PT, 0.25 * _PT   # line widths of the drawing [pt]: visible outlines, thin lines
+_CHAIN = (0, (12, 3, 2, 3))              # the thin chain line of centre lines and pitch circles
+_ARROW = dict(lw=_THIN, color="k", shrinkA=0, shrinkB=0, mutation_scale=7)
+
+
+def _fs(h_mm):
+    """Font size [pt] of an em of ``h_mm`` (cap height about 0.7 h)."""
+    return h_mm * _PT
+
+
+class _Sheet:
+    """The drawing's axes (sheet millimetres) and the plate's view on it: scale ``k`` (paper mm per part mm),
+    centre (cx, cy), largest radius ``r_out`` [part mm], and the leader angles used so far."""
+
+    def __init__(self, ax, k, cx, cy, r_out):
+        self.ax, self.k, self.cx, self.cy, self.r_out = ax, k, cx, cy, r_out
+        self.used = []
+
+    def P(self, x, y):
+        """Part mm (cam frame) -> sheet mm."""
+        return (self.cx + self.k * x, self.cy + self.k * y)
+
+    def leader(self, xy_part, text, angle_deg, radial_from_centre=False):
+        """A leader from a point of the part to a short text outside the plate."""
+        ax, cx, cy = self.ax, self.cx, self.cy
+        a = math.radians(angle_deg)
+        px, py = self.P(*xy_part)
+        if radial_from_centre:
+            ax.annotate("", xy=(px, py), xytext=(cx, cy), arrowprops=dict(arrowstyle="-|>", **_ARROW))
+        rad = self.r_out * self.k + 8.0
+        ex, ey = cx + rad * math.cos(a), cy + rad * math.sin(a)
+        right = math.cos(a) >= 0
+        shelf = 3.0 if right else -3.0
+        ax.annotate("", xy=(px, py), xytext=(ex, ey), arrowprops=dict(arrowstyle="-|>", **_ARROW))
+        ax.plot([ex, ex + shelf], [ey, ey], color="k", lw=_THIN)
+        ax.text(ex + shelf + (0.8 if right else -0.8), ey, text, fontsize=_fs(3.5), ha="left" if right else "right",
+                va="center")
+
+    def free_angle(self, a):
+        """A leader angle at least 28° from those used (and from the 0° mark and the rotation arrow)."""
+        for step in (0, 28, -28, 56, -56, 84, -84, 112, -112, 140, -140, 168):
+            b = a + step
+            if all(abs(math.remainder(b - u, 360.0)) >= 28.0 for u in self.used + [0.0, 90.0]):
+                self.used.append(b)
+                return b
+        self.used.append(a)
+        return a
+
+
+def _polar_deg(x, y):
+    return math.degrees(math.atan2(y, x))
+
+
+def _plate_view(sh, drawing, kw, kd, key_angle):
+    """Centre lines (thin chain), the outline (thick), bore and keyway (thick) and the 0° mark."""
+    ax, k, cx, cy = sh.ax, sh.k, sh.cx, sh.cy
+    ext = sh.r_out * k + 5.0
+    for dx, dy in ((1, 0), (0, 1)):
+        ax.plot([cx - dx * ext, cx + dx * ext], [cy - dy * ext, cy + dy * ext], color="k", lw=_THIN, ls=_CHAIN)
+    o = np.vstack([drawing.outline_mm, drawing.outline_mm[:1]])
+    ax.plot(cx + k * o[:, 0], cy + k * o[:, 1], color="k", lw=_THICK)
+    hub = _hub_points(drawing.bore_radius_mm, kw, kd, key_angle)
+    hub = np.vstack([hub, hub[:1]])
+    ax.plot(cx + k * hub[:, 0], cy + k * hub[:, 1], color="k", lw=_THICK)
+    for x1, y1, x2, y2 in drawing.marks_mm:
+        ax.plot([cx + k * x1, cx + k * x2], [cy + k * y1, cy + k * y2], color="k", lw=0.35 * _PT)
+
+
+def _plate_leaders(sh, feat, drawing, bore_d, kw, kd, key_angle):
+    """The largest and smallest radius, the least curvature radii, the bore (datum A) and the keyway."""
+    ax = sh.ax
+    rmax, rmin = feat["max"], feat["min"]
+    sh.leader(rmax[1:], f"R{rmax[0]:.2f} max", sh.free_angle(_polar_deg(*rmax[1:])), radial_from_centre=True)
+    sh.leader(rmin[1:], f"R{rmin[0]:.2f} min", sh.free_angle(_polar_deg(*rmin[1:])), radial_from_centre=True)
+    if feat["convex"] is not None:
+        v, x, y = feat["convex"]
+        sh.leader((x, y), f"ρ {v:.2f} min convex", sh.free_angle(_polar_deg(x, y)))
+    if feat["concave"] is not None:
+        v, x, y = feat["concave"]
+        sh.leader((x, y), f"ρ {v:.2f} min concave", sh.free_angle(_polar_deg(x, y)))
+    # bore (diameter through the centre) and keyway
+    b_ang = sh.free_angle(225.0)
+    bx, by = drawing.bore_radius_mm * math.cos(math.radians(b_ang)), drawing.bore_radius_mm * math.sin(math.radians(b_ang))
+    ax.annotate("", xy=sh.P(bx, by), xytext=sh.P(-bx, -by), arrowprops=dict(arrowstyle="<|-|>", **_ARROW))
+    sh.leader((bx, by), f"Ø{bore_d:.2f} H7", b_ang)
+    ax.text(*sh.P(-bx * 0.5 - 1.0, -by * 0.5 + 1.0), "A", fontsize=_fs(3.5), ha="center", va="center",
+            bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="k", lw=_THIN))
+    if kw > 0 and kd > 0:
+        kx = (drawing.bore_radius_mm + kd) * math.cos(key_angle + 0.25 * kw / drawing.bore_radius_mm)
+        ky = (drawing.bore_radius_mm + kd) * math.sin(key_angle + 0.25 * kw / drawing.bore_radius_mm)
+        sh.leader((kx, ky), f"keyway {kw:g} JS9\n× {bore_d + kd:.2f} +0.1", sh.free_angle(math.degrees(key_angle) - 40.0))
+
+
+def _hole_circles(sh, drawing, key_angle):
+    """The hub screws' clearance holes: circles with centre marks on a chain-line bolt circle, one callout;
+    and the dowels' reamed holes after them, with their own callout."""
+    ax, k, cx, cy = sh.ax, sh.k, sh.cx, sh.cy
+    n_screw = int(drawing.info.get("hub_holes", len(drawing.holes_mm)))
+    groups = [(drawing.holes_mm[:n_screw], drawing.info.get("hub_hole_circle_radius_mm", 0.0),
+               "THRU ({})".format(drawing.info.get("hub_screw_thread") or "screw")),
+              (drawing.holes_mm[n_screw:], drawing.info.get("hub_dowel_circle_radius_mm", 0.0),
+               "H7 THRU (hardened dowel, m6)")]
+    t = np.linspace(0.0, 2.0 * math.pi, 181)
+    for holes, rc, what in groups:
+        if not holes:
+            continue
+        ax.plot(cx + k * rc * np.cos(t), cy + k * rc * np.sin(t), color="k", lw=_THIN, ls=_CHAIN)
+        for x, y, d in holes:
+            ax.plot(cx + k * (x + 0.5 * d * np.cos(t)), cy + k * (y + 0.5 * d * np.sin(t)), color="k", lw=_THICK)
+            for ux, uy in ((1.0, 0.0), (0.0, 1.0)):
+                ax.plot([cx + k * (x - 0.7 * d * ux), cx + k * (x + 0.7 * d * ux)],
+                        [cy + k * (y - 0.7 * d * uy), cy + k * (y + 0.7 * d * uy)], color="k", lw=_THIN)
+        x, y, d = holes[0]
+        a = math.atan2(y, x)
+        sh.leader((x + 0.5 * d * math.cos(a), y + 0.5 * d * math.sin(a)),
+                  f"{len(holes)}× Ø{d:g} {what}\nEQ SP, PCD Ø{2.0 * rc:g}\n"
+                  f"{math.degrees(a - key_angle):g}° from keyway", sh.free_angle(math.degrees(a)))
+
+
+def _rotation_marks(sh):
+    """The 0° mark's label and the rotation arrow."""
+    from matplotlib.patches import FancyArrowPatch  # lazy: heavy, only plotting needs it
+
+    ax, k, cx, cy, r_out = sh.ax, sh.k, sh.cx, sh.cy, sh.r_out
+    mx, my = sh.P(r_out + 1.0 / k, 0.0)
+    ax.text(mx + 0.5, my + 0.8, "0°", fontsize=_fs(3.5), ha="left", va="bottom", fontweight="bold")
+    rr = r_out * k + 5.0
+    a0, a1 = math.radians(120.0), math.radians(100.0)
+    ax.add_patch(FancyArrowPatch((cx + rr * math.cos(a0), cy + rr * math.sin(a0)),
+                                 (cx + rr * math.cos(a1), cy + rr * math.sin(a1)),
+                                 connectionstyle="arc3,rad=-0.1", arrowstyle="-|>", mutation_scale=10, lw=_THICK,
+                                 color="k"))
+    ax.text(cx + rr * math.cos(a0) - 1.0, cy + rr * math.sin(a0) + 1.0, "CW", fontsize=_fs(3.5), ha="right",
+            va="bottom", fontweight="bold")
+
+
+def _side_view(sh, drawing, t_mm):
+    """The side view with the plate's thickness (none when the thickness is not given)."""
+    from matplotlib.patches import Rectangle  # lazy: heavy, only plotting needs it
+
+    if t_mm is None:
+        return
+    ax, k, cy = sh.ax, sh.k, sh.cy
+    ys = k * drawing.outline_mm[:, 1]
+    sx0 = sh.cx + sh.r_out * k + _RIGHT
+    ax.add_patch(Rectangle((sx0, cy + ys.min()), t_mm * k, ys.max() - ys.min(), fill=False, lw=_THICK))
+    hidden = [-drawing.bore_radius_mm, drawing.bore_radius_mm]
+    hidden += [y + sgn * 0.5 * d for _, y, d in drawing.holes_mm for sgn in (-1.0, 1.0)]
+    for yy in sorted(set(round(v, 6) for v in hidden)):
+        ax.plot([sx0, sx0 + t_mm * k], [cy + k * yy] * 2, color="k", lw=_THIN, ls=(0, (3, 1.5)))
+    ax.plot([sx0 - 4.0, sx0 + t_mm * k + 4.0], [cy, cy], color="k", lw=_THIN, ls=_CHAIN)
+    dy = cy + ys.max() + 6.0
+    ax.annotate("", xy=(sx0, dy), xytext=(sx0 + t_mm * k, dy), arrowprops=dict(arrowstyle="<|-|>", **_ARROW))
+    for xx in (sx0, sx0 + t_mm * k):
+        ax.plot([xx, xx], [cy + ys.max() + 1.0, dy + 2.0], color="k", lw=_THIN)
+    ax.text(sx0 + 0.5 * t_mm * k, dy + 1.2, f"{t_mm:g}", fontsize=_fs(3.5), ha="center", va="bottom")
+
+
+def _cam_data_table(ax, corner, feat, drawing, base_radius, roller_radius, offset, gear_ratio):
+    """The cam data table, in the right column above the title block (``corner``: the frame's top right)."""
+    from matplotlib.patches import Rectangle  # lazy: heavy, only plotting needs it
+
+    rmax, rmin = feat["max"], feat["min"]
+    crank_of = lambda x, y: (_polar_deg(x, y) % 360.0) * gear_ratio  # noqa: E731
+    conv = "none" if feat["convex"] is None else f"{feat['convex'][0]:.2f}"
+    conc = "none (no concave part)" if feat["concave"] is None else f"{feat['concave'][0]:.2f}"
+    data = [
+        ("CAM DATA", ""),
+        ("0° mark", "crank 0 = TDC, start of intake"),
+        ("rotation (this face)", "clockwise"),
+        ("gear ratio", f"{gear_ratio:g}:1 (crank : cam)"),
+        ("follower", "translating roller" + (f", offset {offset * 1e3:.2f}" if offset else ", radial")),
+        ("roller radius", f"{roller_radius * 1e3:.2f}"),
+        ("prime circle R0", f"{base_radius * 1e3:.2f} (pitch radius, lift 0)"),
+        ("base circle Rb", f"{rmin[0]:.2f} at crank {crank_of(*rmin[1:]):.1f}°"),
+        ("largest radius", f"{rmax[0]:.2f} at crank {crank_of(*rmax[1:]):.1f}°"),
+        ("min convex ρ", conv),
+        ("min concave ρ", conc),
+        ("outline (cam.dxf)", _outline_text(drawing)),
+        ("lift table", "profile.csv (1° steps)"),
+    ]
+    dx0, dy1 = corner[0] - _TABLE_W, corner[1]
+    rh_d = 5.0
+    for i, (a_, b_) in enumerate(data):
+        y = dy1 - (i + 1) * rh_d
+        ax.add_patch(Rectangle((dx0, y), _TABLE_W, rh_d, fill=False, lw=_THIN))
+        if i == 0:
+            ax.text(dx0 + 1.5, y + 0.5 * rh_d, a_, fontsize=_fs(3.5), ha="left", va="center", fontweight="bold")
+            continue
+        ax.plot([dx0 + 30.0] * 2, [y, y + rh_d], color="k", lw=_THIN)
+        ax.text(dx0 + 1.5, y + 0.5 * rh_d, a_, fontsize=_fs(2.8), ha="left", va="center")
+        ax.text(dx0 + 31.5, y + 0.5 * rh_d, b_, fontsize=_fs(2.8), ha="left", va="center")
+
+
+def _notes(ax, box, drawing, profile_tolerance_mm, ra_um, track_chamfer_m, process_text, process_note) -> list:
+    """The notes, left of the title block (``box``: frame left, frame bottom, title block left and height),
+    wrapped to its width and spaced to its height; returns the lines as printed."""
+    fx0, fy0, tx0, th = box
+    note5 = f"Process: {process_text}." + (f" {process_note.strip()}" if process_note and process_note.strip() else "")
+    notes = [
+        f"Dimensions in mm. General tolerances {GENERAL_TOLERANCE}.",
+        f"Cam track: profile {profile_tolerance_mm:g} to A (ISO 1101); contour = cam.dxf layer CUT "
+        f"({_outline_text(drawing)}, within {drawing.deviation_mm:.3f}).",
+        f"Track square to the face within 0.02; track Ra {ra_um:g} µm.",
+        _edge_note(track_chamfer_m) + " Engrave 0° mark (cam.dxf layer MARK), 0.2 deep.",
+        note5,
+    ]
+    nx, ny = fx0 + 3.0, fy0 + th - 3.0
+    width_chars = max(30, int((tx0 - nx - 2.0) / 1.75))
+    lines = ["NOTES"]
+    for i, note in enumerate(notes):
+        wrapped = textwrap.wrap(f"{i + 1}. {note}", width=width_chars, subsequent_indent="   ")
+        lines += wrapped
+    spacing = min(4.9, (th - 8.5) / max(1, len(lines) - 1))
+    size = min(3.0, 0.62 * spacing)
+    for i, line in enumerate(lines):
+        ax.text(nx, ny - i * spacing, line, fontsize=_fs(size), ha="left", va="top",
+                fontweight="bold" if i == 0 else "normal")
+    return lines
+
+
+def _source_name(source) -> str:
+    """The problem file as the user names it: its name (a drawing travels; the absolute path is the writer's
+    machine), at most 70 characters."""
+    src = Path(str(source)).name if source else "n/a"
+    return "…" + src[-69:] if len(src) > 70 else src
+
+
+def _title_block(ax, box, rows):
+    """The title block grid at ``box`` (left, bottom, width, height): ``rows`` of (label, value, width [mm])."""
+    from matplotlib.patches import Rectangle  # lazy: heavy, only plotting needs it
+
+    tx0, ty0, tw, th = box
+    ax.add_patch(Rectangle((tx0, ty0), tw, th, fill=False, lw=0.7 * _PT))
+    rh = th / len(rows)
+    for j, row in enumerate(rows):
+        y1 = ty0 + th - j * rh
+        x = tx0
+        for label, value, width in row:
+            ax.add_patch(Rectangle((x, y1 - rh), width, rh, fill=False, lw=_THIN))
+            ax.text(x + 1.2, y1 - 0.8, label, fontsize=_fs(2.0), ha="left", va="top", color="0.3")
+            ax.text(x + 1.2, y1 - rh + 1.3, value, fontsize=_fs(4.2 if j == 0 else 3.2), ha="left", va="bottom",
+                    fontweight="bold" if j == 0 else "normal")
+            x += width
 
 
 EDGE_BREAK_MM = 0.2
