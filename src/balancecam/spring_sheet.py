@@ -76,30 +76,7 @@ def spring_report(geometry: SpringGeometry, *, min_force_N=None, max_force_N=Non
     d, D, Na, L0 = g.wire_diameter_m, g.mean_diameter_m, g.active_coils, g.free_length_m
     G, E, rho = mat.shear_modulus_Pa, mat.youngs_modulus_Pa, mat.density_kg_m3
     k = g.rate_N_per_m
-
-    forces = (min_force_N, max_force_N)
-    defls = (min_deflection_m, max_deflection_m)
-    have_f = [v is not None for v in forces]
-    have_y = [v is not None for v in defls]
-    if any(have_f) and any(have_y):
-        raise UserError("give the working range as forces or as deflections, not both")
-    if any(have_f) and not all(have_f) or any(have_y) and not all(have_y):
-        raise UserError("the working range needs both a minimum and a maximum "
-                        "(min/max force or min/max deflection)")
-    if not (all(have_f) or all(have_y)):
-        raise UserError("missing working range: give min and max force or min and max deflection")
-    if all(have_f):
-        f_min, f_max = float(min_force_N), float(max_force_N)
-        y_min, y_max = f_min / k, f_max / k
-        what = "force"
-    else:
-        y_min, y_max = float(min_deflection_m), float(max_deflection_m)
-        f_min, f_max = k * y_min, k * y_max
-        what = "deflection"
-    if not (math.isfinite(y_min) and math.isfinite(y_max)) or y_min < 0 or y_max <= 0:
-        raise UserError(f"working {what} range must be finite with min >= 0 and max > 0")
-    if y_min > y_max:
-        raise UserError(f"minimum {what} must not exceed the maximum {what}")
+    f_min, f_max, y_min, y_max = _working_range(k, min_force_N, max_force_N, min_deflection_m, max_deflection_m)
 
     C = g.spring_index
     strengths = material_strengths(d, mat)
@@ -120,46 +97,12 @@ def spring_report(geometry: SpringGeometry, *, min_force_N=None, max_force_N=Non
     mass = float(wire_mass(d, D, g.total_coils, rho))
     active_mass = float(wire_mass(d, D, Na, rho))
 
-    warnings = []
-    d_lo, d_hi = mat.diameter_range_m
-    if _below(d, d_lo) or _below(d_hi, d):
-        warnings.append(f"wire diameter {d / MM:g} mm is outside the {mat.key} data range "
-                        f"{d_lo / MM:g}-{d_hi / MM:g} mm: strength extrapolated")
-    if d > ZIMMERLI_MAX_DIAMETER_M:
-        warnings.append(f"wire diameter {d / MM:g} mm is above the "
-                        f"{ZIMMERLI_MAX_DIAMETER_M / MM:g} mm of the Zimmerli fatigue data")
-    if _below(C, index_range[0]) or _below(index_range[1], C):
-        warnings.append(f"spring index {C:.3g} outside the recommended "
-                        f"{index_range[0]:g}-{index_range[1]:g}")
-    if _below(Na, coils_range[0]) or _below(coils_range[1], Na):
-        warnings.append(f"active coils {Na:g} outside the recommended "
-                        f"{coils_range[0]:g}-{coils_range[1]:g}")
-    if _below(y_solid, y_max):
-        warnings.append(f"maximum deflection {y_max * 1e3:.4g} mm exceeds the "
-                        f"{y_solid * 1e3:.4g} mm to solid: the spring closes")
     xi = float(y_solid / y_max - 1.0)
-    if _below(xi, overrun):
-        warnings.append(f"clash allowance {xi:.3g} below the recommended {overrun:g} "
-                        "(force at solid / max force - 1)")
     n_static = s_sy / tau_max
     n_solid = s_sy / tau_solid
-    if _below(n_static, 1.0):
-        warnings.append(f"static safety factor at max force {n_static:.3g} below 1: the spring yields")
-    if _below(n_solid, solid_safety):
-        warnings.append(f"static safety factor at solid {n_solid:.3g} below {solid_safety:g}: "
-                        "the spring takes a set when closed")
     n_f = fatigue[fatigue_criterion]
-    if n_f is not None and _below(n_f, 1.0):
-        warnings.append(f"fatigue safety factor ({fatigue_criterion}) {n_f:.3g} below 1: "
-                        "no infinite life")
-    if y_cr is not None and y_max >= y_cr:
-        warnings.append(f"maximum deflection {y_max * 1e3:.4g} mm reaches the buckling "
-                        f"deflection {y_cr * 1e3:.4g} mm")
-    if forcing_frequency_Hz is not None and f_surge < surge_ratio * forcing_frequency_Hz:
-        warnings.append(f"surge frequency {f_surge:.4g} Hz below {surge_ratio:g} x the "
-                        f"forcing {forcing_frequency_Hz:g} Hz")
 
-    return {
+    report = {
         "material": mat.key,
         "ends": g.ends,
         "end_support": g.end_support,
@@ -212,5 +155,83 @@ def spring_report(geometry: SpringGeometry, *, min_force_N=None, max_force_N=Non
         "active_mass_kg": active_mass,
         "stored_energy_J": float(stored_energy(k, y_min, y_max)),
         "energy_at_max_J": float(stored_energy(k, 0.0, y_max)),
-        "warnings": warnings,
     }
+    report["warnings"] = _warnings(report, mat, forcing_frequency_Hz, index_range, coils_range, overrun,
+                                   solid_safety, surge_ratio)
+    return report
+
+
+def _working_range(k, min_force_N, max_force_N, min_deflection_m, max_deflection_m):
+    """(F_min, F_max [N], y_min, y_max [m]) of a working range given as forces or as deflections, at rate ``k``.
+
+    Raises
+    ------
+    UserError
+        Both pairs, half a pair, neither, a non-finite or negative range, or min above max.
+    """
+    have_f = [v is not None for v in (min_force_N, max_force_N)]
+    have_y = [v is not None for v in (min_deflection_m, max_deflection_m)]
+    if any(have_f) and any(have_y):
+        raise UserError("give the working range as forces or as deflections, not both")
+    if any(have_f) and not all(have_f) or any(have_y) and not all(have_y):
+        raise UserError("the working range needs both a minimum and a maximum "
+                        "(min/max force or min/max deflection)")
+    if not (all(have_f) or all(have_y)):
+        raise UserError("missing working range: give min and max force or min and max deflection")
+    if all(have_f):
+        f_min, f_max = float(min_force_N), float(max_force_N)
+        y_min, y_max = f_min / k, f_max / k
+        what = "force"
+    else:
+        y_min, y_max = float(min_deflection_m), float(max_deflection_m)
+        f_min, f_max = k * y_min, k * y_max
+        what = "deflection"
+    if not (math.isfinite(y_min) and math.isfinite(y_max)) or y_min < 0 or y_max <= 0:
+        raise UserError(f"working {what} range must be finite with min >= 0 and max > 0")
+    if y_min > y_max:
+        raise UserError(f"minimum {what} must not exceed the maximum {what}")
+    return f_min, f_max, y_min, y_max
+
+
+def _warnings(r, mat, forcing_frequency_Hz, index_range, coils_range, overrun, solid_safety, surge_ratio) -> list:
+    """The report ``r``'s warnings: the material's data ranges and Shigley's design ranges (sec. 10-7)."""
+    d, C, Na, y_max = r["wire_diameter_m"], r["spring_index"], r["active_coils"], r["max_deflection_m"]
+    y_solid = r["free_length_m"] - r["solid_length_m"]
+    xi, n_static, n_solid = r["clash_allowance"], r["static_safety_factor"], r["solid_safety_factor"]
+    n_f, fatigue_criterion = r["fatigue_safety_factor"], r["fatigue_criterion"]
+    y_cr, f_surge = r["critical_deflection_m"], r["surge_frequency_Hz"]
+    warnings = []
+    d_lo, d_hi = mat.diameter_range_m
+    if _below(d, d_lo) or _below(d_hi, d):
+        warnings.append(f"wire diameter {d / MM:g} mm is outside the {mat.key} data range "
+                        f"{d_lo / MM:g}-{d_hi / MM:g} mm: strength extrapolated")
+    if d > ZIMMERLI_MAX_DIAMETER_M:
+        warnings.append(f"wire diameter {d / MM:g} mm is above the "
+                        f"{ZIMMERLI_MAX_DIAMETER_M / MM:g} mm of the Zimmerli fatigue data")
+    if _below(C, index_range[0]) or _below(index_range[1], C):
+        warnings.append(f"spring index {C:.3g} outside the recommended "
+                        f"{index_range[0]:g}-{index_range[1]:g}")
+    if _below(Na, coils_range[0]) or _below(coils_range[1], Na):
+        warnings.append(f"active coils {Na:g} outside the recommended "
+                        f"{coils_range[0]:g}-{coils_range[1]:g}")
+    if _below(y_solid, y_max):
+        warnings.append(f"maximum deflection {y_max * 1e3:.4g} mm exceeds the "
+                        f"{y_solid * 1e3:.4g} mm to solid: the spring closes")
+    if _below(xi, overrun):
+        warnings.append(f"clash allowance {xi:.3g} below the recommended {overrun:g} "
+                        "(force at solid / max force - 1)")
+    if _below(n_static, 1.0):
+        warnings.append(f"static safety factor at max force {n_static:.3g} below 1: the spring yields")
+    if _below(n_solid, solid_safety):
+        warnings.append(f"static safety factor at solid {n_solid:.3g} below {solid_safety:g}: "
+                        "the spring takes a set when closed")
+    if n_f is not None and _below(n_f, 1.0):
+        warnings.append(f"fatigue safety factor ({fatigue_criterion}) {n_f:.3g} below 1: "
+                        "no infinite life")
+    if y_cr is not None and y_max >= y_cr:
+        warnings.append(f"maximum deflection {y_max * 1e3:.4g} mm reaches the buckling "
+                        f"deflection {y_cr * 1e3:.4g} mm")
+    if forcing_frequency_Hz is not None and f_surge < surge_ratio * forcing_frequency_Hz:
+        warnings.append(f"surge frequency {f_surge:.4g} Hz below {surge_ratio:g} x the "
+                        f"forcing {forcing_frequency_Hz:g} Hz")
+    return warnings
