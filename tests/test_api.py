@@ -43,3 +43,16 @@ def test_write_gives_the_design_folder(design, tmp_path):
         assert (out / name).is_file(), name
     assert json.loads((out / "design.json").read_text())["status"] == design.status
     assert (out.stat().st_mode & 0o777) == 0o755 or (out.stat().st_mode & 0o022) == 0
+
+
+def test_the_record_times_each_step_of_the_solve_inside_the_whole(design):
+    # issue 25 item 4: the record separates the steps' times. They are disjoint intervals of api.solve's own
+    # wall time (perf_counter), so their sum cannot exceed it; the report says where the time went
+    rec = design.record
+    sol = rec["solver"]
+    steps = [sol[k] for k in ("bound_seconds", "setup_seconds", "seconds", "check_seconds")]
+    assert all(s >= 0.0 for s in steps)
+    assert sum(steps) <= rec["wall_seconds"]
+    from balancecam.report import _time_line
+    line = _time_line(rec)
+    assert line.startswith(f"Wall time {rec['wall_seconds']:.1f} s.") and f"({sol['iterations']} IPOPT iterations)" in line

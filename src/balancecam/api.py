@@ -174,6 +174,7 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
     """
     if isinstance(problem, (str, Path)):
         problem = load_problem(problem)
+    t0 = time.perf_counter()
     if problem.design.discrete.rollers:
         design = _choose_roller(problem, discrete, progress, workers, as_built)
     else:
@@ -182,6 +183,7 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
         rows = next_size_study(design, progress=progress)
         if rows:
             design.record["next_size"] = rows
+    design.record["wall_seconds"] = time.perf_counter() - t0
     return design
 
 
@@ -485,6 +487,7 @@ def _reliability_loop(problem, design: Design, discrete, progress, workers):
     movable = {c.name for c in REGISTRY if c.in_nlp}
     backoffs = {b.constraint: b.fraction for b in lim.backoff}
     seed = problem.design.tolerances.seed + 1
+    t0 = time.perf_counter()
     history, stop = [], "iterations exhausted"
     best = None   # (share, design, backoffs, iteration) of the design passing as drawn whose draws passed most
     for it in range(lim.reliability_iterations + 1):
@@ -534,7 +537,8 @@ def _reliability_loop(problem, design: Design, discrete, progress, workers):
         # short of the target: the design whose draws passed most, not the last and most backed-off one
         _, design, backoffs, _ = best
     return design, {"target": lim.reliability, "draws_per_iteration": lim.reliability_draws, "seed": seed,
-                    "backoff": backoffs, "iterations": history, "stopped": stop}
+                    "backoff": backoffs, "iterations": history, "stopped": stop,
+                    "seconds": time.perf_counter() - t0}
 
 
 def _binomial_se(share: float, draws: int) -> float:

@@ -33,7 +33,8 @@ def record_of(problem, out):
     """The design.json dict of a solved :class:`~balancecam.optimize.solve.SolveOutcome`."""
     res = out.nlp
     solver = {"name": "ipopt (casadi)", "status": res.solver_status, "iterations": res.iterations,
-              "seconds": res.seconds, "objective": res.objective,
+              "seconds": res.seconds, **{f"{step}_seconds": s for step, s in out.seconds.items()},
+              "objective": res.objective,
               "nlp_grid_points": int(out.engine_nlp.theta_rad.size), "lift_nodes": out.settings.nodes}
     bound = bound_record(out.bound) if out.bound is not None else None
     if out.status != "optimal":

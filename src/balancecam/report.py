@@ -754,9 +754,45 @@ def _solver_blocks(blocks, r):
                                   "merit: residual std [rad/s] (the robust objective's)"), solves))
             blocks.append(("p", "The chosen design's own solve:"))
         blocks.append(_table(("item", "value"), [(k, _fmt(v)) for k, v in sol.items()]))
+        line = _time_line(r)
+        if line:
+            blocks.append(("p", line))
     b = r.get("bound")
     if b:
         blocks.append(_table(("lower bound", "value"), [(k, _fmt(v)) for k, v in b.items() if k != "assumes"]))
+
+
+def _time_line(r: dict) -> str | None:
+    """Where the wall time of the whole design went (``wall_seconds``, :func:`balancecam.api.solve`), or None."""
+    total = r.get("wall_seconds")
+    if total is None:
+        return None
+    sol = r.get("solver") or {}
+    own = [f"{what} {sol[key]:.1f} s" for key, what in (("bound_seconds", "lower bounds"),
+                                                         ("setup_seconds", "NLP set-up"), ("seconds", "IPOPT"),
+                                                         ("check_seconds", "checking simulation"))
+           if sol.get(key) is not None]
+    line = f"Wall time {total:.1f} s." + (f" This design's solve: {', '.join(own)}"
+                                          f" ({sol.get('iterations')} IPOPT iterations)." if own else "")
+    rest = []
+    cont = (r.get("continuous") or {}).get("solver") or {}
+    if cont.get("seconds") is not None:
+        steps = ("bound_seconds", "setup_seconds", "seconds", "check_seconds")
+        rest.append(f"the continuous solve {sum(cont.get(k) or 0.0 for k in steps):.1f} s")
+    cands = (r.get("discrete_search") or {}).get("candidates") or []
+    if cands:
+        rest.append(f"{len(cands)} spring candidates {sum(c.get('seconds') or 0.0 for c in cands):.1f} s")
+    rel = r.get("reliability") or {}
+    if rel.get("seconds") is not None:
+        rest.append(f"the reliability loop {rel['seconds']:.1f} s ({len(rel.get('iterations') or [])} iterations, "
+                    f"its re-solves and draws)")
+    ab = r.get("as_built") or {}
+    if ab.get("seconds") is not None:
+        rest.append(f"the as-built check {ab['seconds']:.1f} s ({ab.get('draws')} draws)")
+    nxt = [row["seconds"] for row in r.get("next_size") or [] if row.get("seconds") is not None]
+    if nxt:
+        rest.append(f"the next-size re-solves {sum(nxt):.1f} s")
+    return line + (" Of the whole: " + "; ".join(rest) + "." if rest else "")
 
 
 def _problem_info(record: dict) -> dict:

@@ -49,6 +49,10 @@ class SolveOutcome:
     scenarios: list = dataclasses.field(default_factory=list)   # per operating point × phase: dicts
     evaluation_index: int = 0    # which NLP scenario ``evaluation`` checks (first point, nominal phase)
     conflicts: dict | None = None  # infeasible: each conflicting group in its constraint's units (conflict_report)
+    #: wall time of each step [s]: ``bound`` (the lower bounds), ``setup`` (the NLP's build and derivative
+    #: generation; 0 when a prepared NLP of the same structure was reused), ``check`` (the checking simulation of
+    #: every operating point and phase); IPOPT's own time is ``nlp.seconds``
+    seconds: dict = dataclasses.field(default_factory=dict)
 
     def __repr__(self) -> str:
         std = (self.evaluation.metrics["residual_velocity_std_rad_s"] if self.evaluation is not None else None)
@@ -449,6 +453,7 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                         0, time.perf_counter() - t0, math.nan, {}, {}, {}, conflicts={k: None for k in early})
         return SolveOutcome(res.status, res, None, None, None, cycle, eng, variables, settings, [], 0, early)
     bounds = []
+    t_bound = time.perf_counter()
     log(f"[{problem.name}] lower bounds (convex relaxation, cvxpy/Clarabel; spectral) for {len(points)} "
         f"operating point(s) ...")
     for (_, _, cyc), e in zip(points, inp.engines):
@@ -462,11 +467,16 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
         f"(spectral {spec.lower_bound_velocity_std_rad_s:.4g} rad/s, {spec.status}; convex relaxation "
         f"{bnd.lower_bound_velocity_std_rad_s:.4g} rad/s, {bnd.status}, spring capacity {bnd.energy_capacity_J:.1f} J)")
     start = init or warm_start(bnd, eng, env, variables, settings)
+    seconds = {"bound": time.perf_counter() - t_bound}
     log(f"[{problem.name}] NLP: {len(scen)} scenario(s) x {eng.theta_rad.size} crank points, "
         f"{settings.nodes} lift nodes (IPOPT) ...")
+    t_nlp = time.perf_counter()
     res = nlp_solve(scen, env_nlp, variables, settings, init=start, label=problem.name,
                     objective=design.robust.objective, parameters=params, start=(init or {}).get("nlp_start"))
-    log(f"[{problem.name}] IPOPT: {res.solver_status} after {res.iterations} iterations, {res.seconds:.1f} s")
+    seconds["setup"] = max(0.0, time.perf_counter() - t_nlp - res.seconds)
+    log(f"[{problem.name}] IPOPT: {res.solver_status} after {res.iterations} iterations, {res.seconds:.1f} s"
+        f" (set-up {seconds['setup']:.1f} s)")
+    t_check = time.perf_counter()
     mech = ev = None
     ev_index = 0
     records = []
@@ -497,13 +507,14 @@ def solve_problem(problem, *, progress: bool = True, init: dict | None = None,
                                 "all_constraints_satisfied": all(c["satisfied"] for c in evj.constraints.values()),
                                 "violated": [n for n, c in evj.constraints.items() if not c["satisfied"]]})
                 k += 1
+    seconds["check"] = time.perf_counter() - t_check
     conflicts = None
     if res.status == "infeasible":
         log(f"[{problem.name}] infeasible: checking the closest design (the slack-relaxed solution) ...")
         conflicts = conflict_report(problem, res, cycle, dataclasses.replace(problem.design.constraints,
                                                                            **(overrides or {})))
     return SolveOutcome(res.status, res, bnd, mech, ev, cycle, eng, variables, settings, records, ev_index,
-                        conflicts)
+                        conflicts, seconds)
 
 
 def _registry_name(group: str) -> str:
