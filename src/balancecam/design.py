@@ -179,6 +179,29 @@ def spring_geometry(spring_cfg, **override) -> sp.SpringGeometry:
     return sp.SpringGeometry(**vals)
 
 
+def follower_train_of(problem, gear_ratio: float, *, plate_thickness_m: float | None = None,
+                      max_harmonic: int = 0) -> dict:
+    """The fields of :class:`balancecam.constraints.FollowerTrain` from the problem's ``[mechanism]`` [SI].
+
+    The one mapping of the problem to the follower train the NLP holds fixed
+    (:func:`balancecam.optimize.solve.envelope`) and each built mechanism carries
+    (:func:`mechanism_from_problem`): roller, offset and phase, the follower's mass
+    (:func:`follower_mass_of`), guides and their friction, the gears' inertia at
+    the crank (:func:`gear_inertia`), the hardware (with ``plate_thickness_m``
+    once the plate is chosen), the spring's peening and the lift's band limit.
+    """
+    m = problem.mechanism
+    fm = follower_mass_of(m)
+    return dict(roller_radius_m=m.cam.roller_radius_m, offset_m=m.cam.offset_m, phase_rad=math.radians(m.cam.phase_deg),
+                gear_ratio=gear_ratio, follower_mass_kg=fm.mass_kg, follower_end_coils=fm.end_coils,
+                guide_spacing_m=m.follower.guide_spacing_m, guide_overhang_m=m.follower.guide_overhang_m,
+                mu_bushing=m.follower.friction_bushing, mu_guide=m.follower.friction_guide,
+                added_inertia_kg_m2=gear_inertia(m, gear_ratio),
+                hardware=hardware_from_config(m, gear_ratio, plate_thickness_m=plate_thickness_m,
+                                              material_reliability=_material_reliability(problem)),
+                peened=m.spring.peened, max_harmonic=int(max_harmonic))
+
+
 def mechanism_from_problem(problem, lift: LiftLaw, *, gear_ratio: float, smoothing_window_deg=0.0,
                            plate_thickness_m: float | None = None, max_harmonic: int = 0, **override) -> Mechanism:
     """A :class:`Mechanism` from the problem's ``[mechanism]`` section, with overrides.
@@ -187,24 +210,16 @@ def mechanism_from_problem(problem, lift: LiftLaw, *, gear_ratio: float, smoothi
     spring geometry keys (``wire_diameter_m`` ...).
     """
     m = problem.mechanism
-    fm = follower_mass_of(m)
     geo_keys = ("wire_diameter_m", "mean_diameter_m", "active_coils", "free_length_m")
     geo = spring_geometry(m.spring, **{k: override[k] for k in geo_keys if k in override})
     rate = override.get("rate_N_per_m") or (m.spring.rate_N_per_m if m.spring.rate_N_per_m > 0
                                             else float(sp.rate(geo.wire_diameter_m, geo.mean_diameter_m,
                                                                geo.active_coils, geo.material_data.shear_modulus_Pa)))
-    return Mechanism(lift=lift, base_radius_m=override.get("base_radius_m", m.cam.base_radius_m),
-                     roller_radius_m=m.cam.roller_radius_m, offset_m=m.cam.offset_m, gear_ratio=gear_ratio,
-                     phase_rad=math.radians(m.cam.phase_deg), spring=geo, rate_N_per_m=float(rate),
-                     preload_N=float(override.get("preload_N", m.spring.preload_N)),
-                     follower_mass_kg=fm.mass_kg, follower_end_coils=fm.end_coils,
-                     guide_spacing_m=m.follower.guide_spacing_m,
-                     guide_overhang_m=m.follower.guide_overhang_m, mu_bushing=m.follower.friction_bushing,
-                     mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
-                     hardware=hardware_from_config(m, gear_ratio, plate_thickness_m=plate_thickness_m,
-                                                   material_reliability=_material_reliability(problem)),
-                     smoothing_window_deg=float(smoothing_window_deg), peened=m.spring.peened,
-                     max_harmonic=int(max_harmonic))
+    return Mechanism(lift=lift, base_radius_m=override.get("base_radius_m", m.cam.base_radius_m), spring=geo,
+                     rate_N_per_m=float(rate), preload_N=float(override.get("preload_N", m.spring.preload_N)),
+                     smoothing_window_deg=float(smoothing_window_deg),
+                     **follower_train_of(problem, gear_ratio, plate_thickness_m=plate_thickness_m,
+                                         max_harmonic=max_harmonic))
 
 
 def _material_reliability(problem) -> float:

@@ -18,8 +18,8 @@ import time
 import numpy as np
 
 from .. import spring as sp
-from ..constraints import BY_NAME, hardware_from_config
-from ..design import Mechanism, evaluate, follower_mass_of, gear_inertia, mechanism_from_problem, speed_range_ends
+from ..constraints import BY_NAME
+from ..design import Mechanism, evaluate, follower_train_of, mechanism_from_problem, speed_range_ends
 from ..dynamics import periodic_speed
 from ..engine.model import run_engine
 from ..errors import UserError
@@ -121,19 +121,13 @@ def range_omegas(problem, operating_rpm) -> tuple:
 def envelope(problem, gear_ratio: float, operating_rpm=None) -> Envelope:
     """The NLP's fixed parameters and limits from the problem's ``[mechanism]`` and ``[design]``."""
     m = problem.mechanism
-    fm = follower_mass_of(m)
     if operating_rpm is None:
         operating_rpm = [sc.speed_rpm for sc in problem.design.scenarios] or [problem.engine.speed_rpm]
     return Envelope(
-        roller_radius_m=m.cam.roller_radius_m, offset_m=m.cam.offset_m, phase_rad=math.radians(m.cam.phase_deg),
-        follower_mass_kg=fm.mass_kg, follower_end_coils=fm.end_coils, guide_spacing_m=m.follower.guide_spacing_m,
-        guide_overhang_m=m.follower.guide_overhang_m, mu_bushing=m.follower.friction_bushing,
-        mu_guide=m.follower.friction_guide, added_inertia_kg_m2=gear_inertia(m, gear_ratio),
+        **follower_train_of(problem, gear_ratio, max_harmonic=problem.design.lift.max_harmonic),
         material=m.spring.material, ends=m.spring.ends, end_support=m.spring.end_condition,
-        peened=m.spring.peened, rate_override_N_per_m=m.spring.rate_N_per_m,  # a measured rate overrides Eq. 47
-        gear_ratio=gear_ratio, limits=problem.design.constraints,
-        hardware=hardware_from_config(m, gear_ratio, material_reliability=problem.design.constraints.material_reliability),
-        max_harmonic=problem.design.lift.max_harmonic, range_omega_rad_s=range_omegas(problem, operating_rpm),
+        rate_override_N_per_m=m.spring.rate_N_per_m,  # a measured rate overrides Eq. 47
+        limits=problem.design.constraints, range_omega_rad_s=range_omegas(problem, operating_rpm),
         backoff=problem.design.solver.constraint_backoff)
 
 
