@@ -46,13 +46,32 @@ def test_write_gives_the_design_folder(design, tmp_path):
 
 
 def test_the_record_times_each_step_of_the_solve_inside_the_whole(design):
-    # issue 25 item 4: the record separates the steps' times. They are disjoint intervals of api.solve's own
-    # wall time (perf_counter), so their sum cannot exceed it; the report says where the time went
+    # issue 25 item 4: the record separates the steps' times. The phases ran one after the other inside
+    # api.solve's wall time (perf_counter), and the design's own solve (bounds, NLP set-up, IPOPT, check)
+    # inside its design phase, so neither sum can exceed what holds it
     rec = design.record
-    sol = rec["solver"]
+    sol, phases = rec["solver"], rec["phase_seconds"]
     steps = [sol[k] for k in ("bound_seconds", "setup_seconds", "seconds", "check_seconds")]
-    assert all(s >= 0.0 for s in steps)
-    assert sum(steps) <= rec["wall_seconds"]
+    assert all(s >= 0.0 for s in steps) and all(s >= 0.0 for s in phases.values())
+    assert sum(steps) <= phases["design"] <= sum(phases.values()) <= rec["wall_seconds"]
+
+
+def test_the_time_line_names_each_phase_once():
+    # a hand-made record of a design with a reliability loop and an as-built check, its numbers chosen
+    # so that each appears once in the line: the phases, then the design's own solve inside them
     from balancecam.report import _time_line
-    line = _time_line(rec)
-    assert line.startswith(f"Wall time {rec['wall_seconds']:.1f} s.") and f"({sol['iterations']} IPOPT iterations)" in line
+
+    rec = {"wall_seconds": 103.0, "kind": "nlp",
+           "phase_seconds": {"design": 20.0, "reliability": 50.0, "as_built": 25.0},
+           "solver": {"bound_seconds": 0.5, "setup_seconds": 3.0, "seconds": 4.0, "check_seconds": 1.5,
+                      "iterations": 41}}
+    assert _time_line(rec) == (
+        "Wall time 103.0 s: the design (its continuous solve and spring search) 20.0 s, the reliability loop "
+        "(its re-solves and draws) 50.0 s, the as-built check 25.0 s, the other options' designs and the rest "
+        "8.0 s. This design's own solve: lower bounds 0.5 s, NLP set-up 3.0 s, IPOPT 4.0 s, checking "
+        "simulation 1.5 s (41 IPOPT iterations).")
+    # the geometric pre-check ran no IPOPT: its line gives the whole only
+    assert _time_line({"wall_seconds": 0.2, "kind": "precheck", "phase_seconds": {"design": 0.2},
+                       "solver": {"seconds": 0.01, "iterations": 0}}) == (
+        "Wall time 0.2 s: the design (its continuous solve and spring search) 0.2 s.")
+    assert _time_line({"solver": {"seconds": 1.0}}) is None   # a record written before the times were kept

@@ -52,11 +52,14 @@ def test_target_values_share_one_prepared_nlp():
 
 def test_added_mass_design_is_no_heavier_than_the_smoothest_mechanism_and_the_verdict_names_the_lighter(coarse_design):
     # Target: the smoothest coarse mechanism's own residual + 2 %. That mechanism (flywheel change 0) meets
-    # it, so the added-mass optimum weighs at most as much (IPOPT's local optimum: 1e-3); the flywheel alone
+    # it, so the added-mass optimum weighs at most as much (IPOPT's local optimum: 1e-3). The solve starts
+    # there, so this half checks that the added-mass objective and the target row agree with the record's
+    # mass and residual (a sign or unit slip would walk away from the start), not that IPOPT finds the
+    # lighter design from afar (the speed-fluctuation target below is solved from the problem's start);
+    # the flywheel alone
     # is costed at the same target by the record, and the record's verdict names the lighter. The coarse NLP (4° against the check's 1°) is 0.3 % off
     # the check, so the solver's back-off is 1 % here (the shipped 2° grid agrees to 0.1 %: 0.2 %).
-    # Started from the smoothest mechanism's named values, the feasible point the claim compares with
-    # (44 iterations against 294 from the problem's own start, the same optimum to 1e-6)
+    # (44 iterations from there against 294 from the problem's own start, the same optimum to 1e-6)
     smooth = coarse_design.record
     target = 1.02 * smooth["metrics"]["residual_velocity_std_rad_s"]
     p = coarse_design.problem

@@ -16,7 +16,7 @@ import pytest
 
 from _coarse import COARSE, PROBLEMS, VERY_COARSE, coarse_optimal_text, coarse_problem, named_start
 
-from balancecam.optimize.solve import neighbour_start, solve_problem
+from balancecam.optimize.solve import solve_problem
 from balancecam.problem import problem_from_dict
 
 
@@ -191,12 +191,12 @@ WEIGHTS = (0.0, 0.1, 0.3)   # rad/s per J: 0.1 × 2.8 J is 40 % of the 0.73 rad/
 
 @pytest.fixture(scope="module")
 def weighted():
-    # each weight from the previous weight's optimum, as the Pareto sweep continues along its front
-    # (14 s against 24 s from the problem's own start; the same optima to 1e-7)
+    # each weight from the problem's own start: a start at another weight's optimum would make one of the
+    # exchange inequalities below close to automatic
     out = []
     for w in WEIGHTS:
         p = coarse_problem(VERY_COARSE, name=f"coarse_friction_{w:g}", solver__friction_weight_rad_s_per_J=w)
-        r = solve_problem(p, progress=False, init=neighbour_start(out[-1]) if out else None)
+        r = solve_problem(p, progress=False)
         assert r.status == "optimal", (w, r.nlp.solver_status)
         out.append(r)
     return out

@@ -230,6 +230,13 @@ def test_a_version_1_folder_reads_as_the_current_layout(tmp_path):
         "wire_diameter_m": {"at": "upper", "bound": 0.0095, "key": "design.variables.wire_diameter_m.upper"},
         "base_radius_m": {"at": "lower", "bound": 0.04, "key": "mechanism.cam.x"}}
     assert got["schema_version"] == 2 and "problem_summary" not in got and "schema_version" not in v1
+    # a version-2 record in a layout version 1 had (edited by hand) is refused in one line naming the key
+    for bad, where in (({"conflicts": {"surge": 0.25}}, r"conflicts\.surge: must be an object"),
+                       ({"variables_at_bounds": {"wire_diameter_m": {"at": "upper", "bound": 0.0095}}},
+                        r"variables_at_bounds\.wire_diameter_m\.key: missing")):
+        (out / "design.json").write_text(json.dumps({**current, **bad}))
+        with pytest.raises(UserError, match=where):
+            record.read_design_json(out)
     # a newer layout, or no version number, is refused in one line naming the key
     for bad, word in ((3, "newer than this balancecam"), ("2", "whole number"), (0, "whole number"),
                       (True, "whole number")):

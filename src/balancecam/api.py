@@ -183,6 +183,9 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
         rows = next_size_study(design, progress=progress)
         if rows:
             design.record["next_size"] = rows
+    if next_size and design.status == "optimal" and design.record.get("next_size"):
+        design.record.setdefault("phase_seconds", {})["next_size"] = sum(
+            r.get("seconds", 0.0) for r in design.record["next_size"])
     design.record["wall_seconds"] = time.perf_counter() - t0
     return design
 
@@ -251,16 +254,23 @@ def _solve_with_process(problem, discrete, progress, workers, as_built) -> Desig
 def _solve_for_process(problem, discrete, progress, workers, as_built, nominal: Design | None = None) -> Design:
     """:func:`solve` for the one process of ``problem``: the design (``nominal`` when given: the process does
     not change a nominal design), the reliability loop and the as-built check."""
+    t0 = time.perf_counter()
     design = nominal if nominal is not None else _solve_once(problem, discrete, progress, workers)
+    phases = {"design": time.perf_counter() - t0}
     lim = problem.design.constraints
     draws = problem.design.tolerances.draws if as_built is None else int(as_built)
     reliability = None
     if design.status == "optimal" and lim.reliability > 0:
         design, reliability = _reliability_loop(problem, design, discrete, progress, workers)
         draws = draws or lim.reliability_draws
+    if reliability is not None:
+        phases["reliability"] = reliability["seconds"]
     if design.status == "optimal" and draws > 0:
+        t1 = time.perf_counter()
         ab = _as_built(design, draws, progress=progress)
         design.record["as_built"], design.as_built_rows = ab.record, ab.rows
+        phases["as_built"] = time.perf_counter() - t1
+    design.record["phase_seconds"] = phases
     if reliability is not None:
         reliability["achieved_on_fresh_draws"] = bool(
             design.record.get("as_built", {}).get("all_checks_pass_probability", 0.0) >= lim.reliability)

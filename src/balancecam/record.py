@@ -48,7 +48,16 @@ def record_header(problem, *, status: str, kind: str) -> dict:
 
 
 def write_record(folder: Path, record: dict) -> None:
-    """``folder/design.json`` (the one writer of the file; its layout is :data:`SCHEMA_VERSION`'s)."""
+    """``folder/design.json`` (the one writer of the file; its layout is :data:`SCHEMA_VERSION`'s).
+
+    Raises
+    ------
+    ValueError
+        A record not started by :func:`record_header` (no or another ``schema_version``): a reader
+        would take it for an older layout.
+    """
+    if record.get("schema_version") != SCHEMA_VERSION:
+        raise ValueError(f"design record without schema_version {SCHEMA_VERSION} (build it on record_header)")
     write_json(Path(folder) / "design.json", record)
 
 
@@ -410,6 +419,17 @@ def read_design_json(folder) -> dict:
         raise UserError(f"{path}: must hold a JSON object with \"cam\" and \"spring\" sections, "
                         f"not a {type(record).__name__}")
     record = migrate(record, path)
+    for name in ("conflicts", "variables_at_bounds"):
+        sec = record.get(name)
+        if sec is None:
+            continue
+        if not isinstance(sec, dict):
+            raise UserError(f"{path}: {name}: must be an object, not a {type(sec).__name__}")
+        for key, item in sec.items():
+            if not isinstance(item, dict):
+                raise UserError(f"{path}: {name}.{key}: must be an object, not a {type(item).__name__}")
+            if name == "variables_at_bounds" and not isinstance(item.get("key"), str):
+                raise UserError(f"{path}: variables_at_bounds.{key}.key: missing (the problem key of the bound)")
     for name in ("cam", "spring"):
         if name not in record or record[name] is None:
             continue
@@ -458,7 +478,8 @@ def migrate(record: dict, path) -> dict:
     """
     version = record.get("schema_version", 1)
     if isinstance(version, bool) or not isinstance(version, int) or version < 1:
-        raise UserError(f"{path}: schema_version: {version!r} must be a whole number from 1 to {SCHEMA_VERSION}")
+        raise UserError(f"{path}: schema_version: {repr(version)[:40]} must be a whole number from 1 to "
+                        f"{SCHEMA_VERSION}")
     if version > SCHEMA_VERSION:
         raise UserError(f"{path}: schema_version {version} is newer than this balancecam ({__version__}) reads "
                         f"(up to {SCHEMA_VERSION}); write the folder again with this version, or update balancecam")
@@ -487,7 +508,7 @@ def _summary_from_file(path) -> dict | None:
         return None
     try:
         return problem_summary(load_problem(path))
-    except UserError:
+    except (UserError, OSError):   # gone, unreadable or no longer valid: the report leaves the rows out
         return None
 
 

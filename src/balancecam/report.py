@@ -762,37 +762,36 @@ def _solver_blocks(blocks, r):
         blocks.append(_table(("lower bound", "value"), [(k, _fmt(v)) for k, v in b.items() if k != "assumes"]))
 
 
+#: The phases of :func:`balancecam.api.solve` in ``design.json["phase_seconds"]``, one after the other.
+_PHASES = (("design", "the design (its continuous solve and spring search)"),
+           ("reliability", "the reliability loop (its re-solves and draws)"), ("as_built", "the as-built check"),
+           ("next_size", "the next-size re-solves"))
+
+
 def _time_line(r: dict) -> str | None:
-    """Where the wall time of the whole design went (``wall_seconds``, :func:`balancecam.api.solve`), or None."""
+    """Where the wall time of the whole design went, or None (a record without ``wall_seconds``).
+
+    The phases of ``phase_seconds`` ran one after the other inside the whole (``wall_seconds``,
+    :func:`balancecam.api.solve`); what is left is the other options' designs (cutting processes,
+    rollers). The design's own solve (its ``solver`` section) is one step inside a phase.
+    """
     total = r.get("wall_seconds")
     if total is None:
         return None
+    phases = r.get("phase_seconds") or {}
+    parts = [f"{what} {phases[key]:.1f} s" for key, what in _PHASES if phases.get(key) is not None]
+    rest = total - sum(phases.get(key) or 0.0 for key, _ in _PHASES)
+    if phases and rest > max(0.05 * total, 0.5):
+        parts.append(f"the other options' designs and the rest {rest:.1f} s")
+    line = f"Wall time {total:.1f} s" + (": " + ", ".join(parts) if parts else "") + "."
     sol = r.get("solver") or {}
-    own = [f"{what} {sol[key]:.1f} s" for key, what in (("bound_seconds", "lower bounds"),
-                                                         ("setup_seconds", "NLP set-up"), ("seconds", "IPOPT"),
-                                                         ("check_seconds", "checking simulation"))
-           if sol.get(key) is not None]
-    line = f"Wall time {total:.1f} s." + (f" This design's solve: {', '.join(own)}"
-                                          f" ({sol.get('iterations')} IPOPT iterations)." if own else "")
-    rest = []
-    cont = (r.get("continuous") or {}).get("solver") or {}
-    if cont.get("seconds") is not None:
-        steps = ("bound_seconds", "setup_seconds", "seconds", "check_seconds")
-        rest.append(f"the continuous solve {sum(cont.get(k) or 0.0 for k in steps):.1f} s")
-    cands = (r.get("discrete_search") or {}).get("candidates") or []
-    if cands:
-        rest.append(f"{len(cands)} spring candidates {sum(c.get('seconds') or 0.0 for c in cands):.1f} s")
-    rel = r.get("reliability") or {}
-    if rel.get("seconds") is not None:
-        rest.append(f"the reliability loop {rel['seconds']:.1f} s ({len(rel.get('iterations') or [])} iterations, "
-                    f"its re-solves and draws)")
-    ab = r.get("as_built") or {}
-    if ab.get("seconds") is not None:
-        rest.append(f"the as-built check {ab['seconds']:.1f} s ({ab.get('draws')} draws)")
-    nxt = [row["seconds"] for row in r.get("next_size") or [] if row.get("seconds") is not None]
-    if nxt:
-        rest.append(f"the next-size re-solves {sum(nxt):.1f} s")
-    return line + (" Of the whole: " + "; ".join(rest) + "." if rest else "")
+    if r.get("kind") != "precheck" and sol.get("seconds") is not None:
+        own = [f"{what} {sol[key]:.1f} s" for key, what in (("bound_seconds", "lower bounds"),
+                                                             ("setup_seconds", "NLP set-up"), ("seconds", "IPOPT"),
+                                                             ("check_seconds", "checking simulation"))
+               if sol.get(key) is not None]
+        line += f" This design's own solve: {', '.join(own)} ({sol.get('iterations')} IPOPT iterations)."
+    return line
 
 
 def _problem_info(record: dict) -> dict:
