@@ -183,9 +183,7 @@ def solve(problem, *, discrete: bool | None = None, progress: bool = False, work
         rows = next_size_study(design, progress=progress)
         if rows:
             design.record["next_size"] = rows
-    if next_size and design.status == "optimal" and design.record.get("next_size"):
-        design.record.setdefault("phase_seconds", {})["next_size"] = sum(
-            r.get("seconds", 0.0) for r in design.record["next_size"])
+            design.record.setdefault("phase_seconds", {})["next_size"] = sum(r.get("seconds", 0.0) for r in rows)
     design.record["wall_seconds"] = time.perf_counter() - t0
     return design
 
@@ -262,9 +260,8 @@ def _solve_for_process(problem, discrete, progress, workers, as_built, nominal: 
     reliability = None
     if design.status == "optimal" and lim.reliability > 0:
         design, reliability = _reliability_loop(problem, design, discrete, progress, workers)
-        draws = draws or lim.reliability_draws
-    if reliability is not None:
         phases["reliability"] = reliability["seconds"]
+        draws = draws or lim.reliability_draws
     if design.status == "optimal" and draws > 0:
         t1 = time.perf_counter()
         ab = _as_built(design, draws, progress=progress)

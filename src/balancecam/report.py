@@ -514,7 +514,6 @@ def _speed_blocks(blocks: list, r: dict, folder: Path) -> None:
     flywheel_blocks(blocks, r.get("flywheel"), folder)
 
 
-
 def _constraint_blocks(blocks: list, r: dict) -> None:
     """Every registry constraint with its margin, the active ones, what caps the design, the assembly phase."""
     cons = r.get("constraints") or {}
@@ -590,7 +589,6 @@ def _element_blocks(blocks: list, r: dict) -> None:
                               "rod fatigue safety", "camshaft bearing L10h [h]", "camshaft fatigue safety"), srows))
 
 
-
 def _cam_blocks(blocks: list, r: dict, folder: Path) -> None:
     """The cam: its sizes, the follower's mass, the drawing and the cut files."""
     blocks.append(("h2", "Cam"))
@@ -620,7 +618,6 @@ def _cam_blocks(blocks: list, r: dict, folder: Path) -> None:
         blocks.append(("p", f"Cut and order files: {files or 'none'}.{extra}"))
 
 
-
 def _spring_blocks(blocks: list, r: dict, folder: Path) -> None:
     """The spring and its warnings."""
     blocks.append(("h2", "Spring"))
@@ -631,7 +628,6 @@ def _spring_blocks(blocks: list, r: dict, folder: Path) -> None:
         blocks.append(("p", f"Warning: {w}"))
     if (folder / "spring_range.png").is_file():
         blocks.append(("img", "spring_range.png", "spring working range (force–deflection)"))
-
 
 
 def _bound_blocks(blocks: list, r: dict) -> None:

@@ -49,9 +49,10 @@ class SolveOutcome:
     scenarios: list = dataclasses.field(default_factory=list)   # per operating point × phase: dicts
     evaluation_index: int = 0    # which NLP scenario ``evaluation`` checks (first point, nominal phase)
     conflicts: dict | None = None  # infeasible: each conflicting group in its constraint's units (conflict_report)
-    #: wall time of each step [s]: ``bound`` (the lower bounds), ``setup`` (the NLP's build and derivative
-    #: generation; 0 when a prepared NLP of the same structure was reused), ``check`` (the checking simulation of
-    #: every operating point and phase); IPOPT's own time is ``nlp.seconds``
+    #: wall time of each step [s]: ``bound`` (the lower bounds), ``setup`` (the NLP solve's time outside IPOPT:
+    #: the NLP's build and derivative generation, a fraction of a second when a prepared NLP of the same
+    #: structure is reused; for an unsolvable problem the slack-relaxed diagnosis's build too), ``check`` (the
+    #: checking simulation of every operating point and phase); IPOPT's own time is ``nlp.seconds``
     seconds: dict = dataclasses.field(default_factory=dict)
 
     def __repr__(self) -> str:
