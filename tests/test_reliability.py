@@ -91,7 +91,7 @@ def _scripted_loop(monkeypatch, shares, draws=1000, iterations=6, fail_as_drawn=
     monkeypatch.setattr(api, "_as_built", as_built)
     monkeypatch.setattr(api, "_solve_once", solve_once)
     monkeypatch.setattr(api, "_with_backoffs", lambda problem, new: problem)
-    monkeypatch.setattr(api, "neighbour_start", lambda outcome: None)
+    monkeypatch.setattr(api, "neighbour_start", lambda outcome, primal_dual=True: None)
     monkeypatch.setattr(api, "next_backoffs", lambda old, margins, r, movable: {"x": 0.01 * (len(old) + calls["solved"] + 1)})
     lim = types.SimpleNamespace(reliability=0.99, reliability_iterations=iterations, reliability_draws=draws, backoff=())
     problem = types.SimpleNamespace(name="scripted", design=types.SimpleNamespace(

@@ -10,6 +10,7 @@ objective, and a design variable to 1e-4 relative where the optimum is flat.
 import dataclasses
 import math
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -115,10 +116,71 @@ def test_progress_line_gives_the_iterates_residual_in_rad_s(continuous, capsys):
     assert lines and all(" rad/s, friction " in line and "row violation" in line for line in lines)
     prepared = next(p for p in nlp.SOLVERS.items.values() if p.key == res.nlp.start.key)
     cb = prepared.callbacks[res.nlp.attempts]
-    var, loss, g = cb.monitor(res.nlp.start.x, np.zeros(0))
+    var, loss, g = cb.monitor(res.nlp.start.x, cb.p)
     # the rows it evaluates hold at the converged iterate (IPOPT's own feasibility test, 1e-6 on scaled rows)
     g = np.asarray(g).ravel()
     assert max(0.0, float(np.max(cb.lbg - g)), float(np.max(g - cb.ubg))) <= 1e-6
     metrics = res.evaluation.metrics
     assert math.sqrt(float(var)) == pytest.approx(metrics["residual_velocity_std_rad_s"], rel=0.01)
     assert float(loss) == pytest.approx(metrics["friction_loss_J_per_cycle"], rel=0.01)
+
+
+def test_a_backoff_as_parameter_is_the_backoff_as_number():
+    # The reliability loop's re-solves change only back-offs; as NLP parameters (nlp.backoff_parameters)
+    # they share one prepared NLP. The claim that makes this safe: the parameterised NLP, given the
+    # back-offs' values, is the numeric NLP's function (rows, their Jacobian and the Lagrangian's Hessian
+    # along a direction), because the tightening does the same floating-point operations on a symbol as
+    # on a number. The reference is the NLP with the numbers written in. The tolerance is a few units in
+    # the last place: CasADi folds a constant times (a constant times x) into (their product) times x,
+    # a reassociation a symbol's product does not get (the spring-index row L·d, 1 ulp on the coarse
+    # problem); anything wrong in the tightening would differ by the back-off itself, 1e-2.
+    from balancecam.config.design import BackoffConfig
+    p = coarse_problem()
+    eng, env, var, st = _inputs(p)
+    names = nlp.backoff_parameters()
+    assert "max_contact_stress_Pa" in names and "max_friction_loss_J" not in nlp.backoff_parameters(("max_friction_loss_J",))
+    backed = tuple(BackoffConfig(n, 0.01 + 0.002 * i) for i, n in enumerate(names))
+    env_b = dataclasses.replace(env, limits=dataclasses.replace(env.limits, backoff=backed))
+    # the key ignores the back-offs' values only when they are parameters
+    assert nlp.structure_key(eng, env_b, var, st, backoffs=names) == nlp.structure_key(eng, env, var, st, backoffs=names)
+    assert nlp.structure_key(eng, env_b, var, st) != nlp.structure_key(eng, env, var, st)
+    as_number, as_parameter = nlp.build(eng, env_b, var, st), nlp.build(eng, env, var, st, backoffs=names)
+    assert as_parameter.backoffs == names
+    pval = np.array([sum(b.fraction for b in backed if b.constraint == n) for n in names])
+    rng = np.random.default_rng(7)
+
+    def functions(built, pv):
+        x, g, lbx, ubx, x0, *_ = built.builder.vectors()
+        lam, v = rng.standard_normal(g.shape[0]), rng.standard_normal(x.shape[0])
+        lag = built.objective + ca.dot(ca.DM(lam), g)
+        f = ca.Function("f", [x, built.p], [g, ca.jacobian(g, x), ca.jtimes(ca.gradient(lag, x), x, ca.DM(v))])
+        x_at = np.clip(x0 + 0.01 * np.abs(x0) * rng.standard_normal(x0.shape), lbx, ubx)
+        return [np.asarray(ca.densify(a)) for a in f(x_at, pv)]
+
+    state = rng.bit_generator.state
+    num = functions(as_number, np.zeros(0))
+    rng.bit_generator.state = state
+    par = functions(as_parameter, pval)
+    for a, b in zip(num, par):
+        np.testing.assert_allclose(b, a, rtol=1e-14, atol=1e-14 * np.max(np.abs(a)))
+    # and the parameters do move the rows: with zero back-offs some rows differ
+    rng.bit_generator.state = state
+    unbacked = functions(as_parameter, np.zeros(len(names)))
+    assert not np.array_equal(unbacked[0], par[0])
+
+
+def test_reliability_resolve_reuses_the_prepared_nlp(continuous):
+    # a re-solve that only adds a back-off finds its NLP in the cache (no set-up), and its row binds at
+    # the backed-off limit: the surge ratio ≥ its limit tightened by the margin and the back-off
+    from balancecam.config.design import BackoffConfig
+    p = coarse_problem()
+    solve_mod.prepare(p)
+    hits = nlp.SOLVERS.hits
+    lim = dataclasses.replace(p.design.constraints, backoff=(BackoffConfig("spring_surge_ratio", 0.2),))
+    q = p.replace(design=dataclasses.replace(p.design, constraints=lim))
+    out = solve_problem(q, progress=False, init=neighbour_start(continuous, primal_dual=False))
+    assert nlp.SOLVERS.hits == hits + 1 and out.status == "optimal"
+    # (the check's grid is finer than the NLP's: the solver's own back-off covers that, so not counted here)
+    backed = p.design.constraints.min_surge_ratio * (1.0 + p.design.constraints.limit_margin + 0.2)
+    assert continuous.evaluation.constraints["spring_surge_ratio"]["value"] < backed   # the back-off must move it
+    assert out.evaluation.constraints["spring_surge_ratio"]["value"] >= backed * (1.0 - 1e-6)

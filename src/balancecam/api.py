@@ -531,8 +531,11 @@ def _reliability_loop(problem, design: Design, discrete, progress, workers):
             stop = (f"every failing check the NLP holds passes its share 1 - (1 - R)/2K; {100 * share:.1f} % pass "
                     f"every check" + (f" (check-only rows short: {', '.join(fixed)})" if fixed else ""))
             break
+        # from the last design's named values, not its primal-dual point: the back-offs are parameters of
+        # one NLP (nlp.backoff_parameters), so the point would now fit, but the designs were found from
+        # the named start, and a warm start moves them by IPOPT's tolerance
         trial = _solve_once(_with_backoffs(problem, new), discrete, progress, workers,
-                            init=neighbour_start(design.outcome))
+                            init=neighbour_start(design.outcome, primal_dual=False))
         if trial.status != "optimal":
             stop = (f"no design holds the back-offs {', '.join(f'{k} {v:.3g}' for k, v in new.items())}: "
                     f"{trial.status} ({', '.join((trial.record.get('conflicts') or {}).keys()) or 'see conflicts'})")

@@ -855,9 +855,14 @@ class Constraint:
         return (limit - v) / self.scale if self.kind == "max" else (v - limit) / self.scale
 
 
-def tighten(limit, kind: str, fraction: float, scale: float):
-    """The limit moved ``fraction`` inwards (of itself, or of ``scale`` where it is 0)."""
-    if fraction == 0.0:
+def tighten(limit, kind: str, fraction, scale: float):
+    """The limit moved ``fraction`` inwards (of itself, or of ``scale`` where it is 0).
+
+    ``fraction`` may be a CasADi symbol (an NLP parameter: a back-off the
+    reliability loop changes between solves); the arithmetic is the same as
+    for a number, so a symbol given the number's value yields the same limit.
+    """
+    if not is_symbolic(fraction) and fraction == 0.0:
         return limit
     if is_symbolic(limit):
         # f·√(L² + scale²): the numeric rule's f·max(|L|, scale), smooth and right for either sign of L
@@ -1299,9 +1304,14 @@ def backoff_of(lim, name: str) -> float:
     return float(sum(b.fraction for b in getattr(lim, "backoff", ()) if b.constraint == name))
 
 
-def limit_of(c: Constraint, q, lim, fraction: float):
-    """The limit of ``c`` tightened by ``fraction`` (margin + back-off) and the constraint's own back-off."""
-    return tighten(c.limit(q, lim), c.kind, fraction + backoff_of(lim, c.name), c.scale)
+def limit_of(c: Constraint, q, lim, fraction: float, backoff=None):
+    """The limit of ``c`` tightened by ``fraction`` (margin + back-off) and the constraint's own back-off.
+
+    ``backoff`` replaces :func:`backoff_of`'s number for ``c`` (the NLP passes
+    its parameter symbol); ``None`` reads it from ``lim``.
+    """
+    own = backoff_of(lim, c.name) if backoff is None else backoff
+    return tighten(c.limit(q, lim), c.kind, fraction + own, c.scale)
 
 
 # ---------------------------------------------------------------------------

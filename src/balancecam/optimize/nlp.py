@@ -311,6 +311,7 @@ class _Context:
     init: dict
     lim: object            # design.constraints with the NLP parameters' symbols substituted
     psyms: dict            # limit key → its parameter symbol
+    bsyms: dict            # constraint name → its back-off's parameter symbol
     fraction: float        # limit margin + back-off
     slack: bool
     theta: np.ndarray      # the crank grid [rad]
@@ -357,8 +358,10 @@ class _Context:
         """
         if not cst.in_nlp:
             return
-        # a parameter arrives tightened (PreparedNLP.solve: the numeric rule, as for a number)
-        L = cons.limit_of(cst, q, self.lim, 0.0 if _limit_field(cst) in self.psyms else self.fraction)
+        # a parameter arrives tightened (PreparedNLP.solve: the numeric rule, as for a number); a back-off
+        # that is a parameter enters the tightening as its symbol
+        L = cons.limit_of(cst, q, self.lim, 0.0 if _limit_field(cst) in self.psyms else self.fraction,
+                          backoff=self.bsyms.get(cst.name))
         if not isinstance(L, ca.SX) and not np.all(np.isfinite(np.asarray(L, dtype=float))):
             return
         rows = cst.margin_rows(q, L)
@@ -845,7 +848,7 @@ def _objective(ctx: _Context, ops: _Operating, weights: np.ndarray, friction_los
 
 def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NLPSettings,
           init: dict | None = None, slack: bool = False, objective: str = "weighted",
-          parameters: tuple = ()) -> "BuiltNLP":
+          parameters: tuple = (), backoffs: tuple = ()) -> "BuiltNLP":
     """Build the NLP in its named steps; returns the :class:`BuiltNLP`.
 
     Parameters
@@ -873,6 +876,11 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         made NLP parameters instead of numbers: the built solver then serves
         every value of them (a Pareto sweep's ε levels) without a rebuild.
         Their rows are always on, so the values must be finite.
+    backoffs : tuple of str
+        Registry constraints whose own back-off (``design.constraints.backoff``)
+        is an NLP parameter instead of a number (:func:`backoff_parameters`):
+        the reliability loop's re-solves, which only change back-offs, then
+        share one solver. ``p`` holds them after ``parameters``.
 
     Notes
     -----
@@ -905,7 +913,8 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
         if not hasattr(env.limits, name):
             raise ValueError(f"NLP parameter {name!r} is not a key of design.constraints")
     lim = dataclasses.replace(env.limits, **psyms) if psyms else env.limits
-    ctx = _Context(_Builder(), env, variables, settings, init or {}, lim, psyms,
+    bsyms = {name: ca.SX.sym(f"backoff_{name}") for name in backoffs}
+    ctx = _Context(_Builder(), env, variables, settings, init or {}, lim, psyms, bsyms,
                    lim.limit_margin + env.backoff, slack, ref.theta_rad, ref.gear_ratio)
 
     # 1–2. variables and the lift
@@ -958,9 +967,10 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     out.update({f"friction_loss_{j}": f for j, f in enumerate(ops.frictions)})
     if goal_value is not None:
         out[f"goal_{settings.goal.objective}"] = goal_value + 0.0 * spring["rate"]
-    pvec = ca.vertcat(*psyms.values()) if psyms else ca.SX(0, 1)
+    syms = [*psyms.values(), *bsyms.values()]
+    pvec = ca.vertcat(*syms) if syms else ca.SX(0, 1)
     outputs = ca.Function("outputs", [ctx.B.vectors()[0], pvec], list(out.values()), ["x", "p"], list(out))
-    return BuiltNLP(ctx.B, obj, outputs, [n for n, _ in ctx.slacks], lift.band, tuple(psyms), pvec)
+    return BuiltNLP(ctx.B, obj, outputs, [n for n, _ in ctx.slacks], lift.band, tuple(psyms), pvec, tuple(bsyms))
 
 
 @dataclasses.dataclass
@@ -982,7 +992,10 @@ class BuiltNLP:
     parameters : tuple of str
         The limit keys built as NLP parameters, in the order of ``p``.
     p : casadi.SX
-        Their symbols (empty column when none).
+        Their symbols, then the back-offs' (empty column when none).
+    backoffs : tuple of str
+        The constraints whose back-off is a parameter, in the order of ``p``
+        after ``parameters``.
     """
 
     builder: "_Builder"
@@ -992,6 +1005,7 @@ class BuiltNLP:
     band: np.ndarray
     parameters: tuple = ()
     p: object = None
+    backoffs: tuple = ()
 
 
 @dataclasses.dataclass
@@ -1146,28 +1160,41 @@ class Start:
     lam_g: np.ndarray
 
 
+def backoff_parameters(parameters: tuple = ()) -> tuple:
+    """The constraints whose own back-off :class:`PreparedNLP` builds as an NLP parameter.
+
+    Every registry row the NLP holds (the rows the reliability loop may back
+    off, :func:`balancecam.asbuilt.next_backoffs`), except those whose limit is
+    itself one of ``parameters`` (a Pareto budget: it arrives tightened).
+    """
+    return tuple(c.name for c in cons.REGISTRY if c.in_nlp and _limit_field(c) not in parameters)
+
+
 def structure_key(scenarios, env: Envelope, variables: dict, settings: NLPSettings, objective: str = "weighted",
-                  parameters: tuple = ()) -> str:
+                  parameters: tuple = (), backoffs: tuple = ()) -> str:
     """What decides the NLP's expression graph: a hash of everything :func:`build` reads except numbers it only bounds.
 
-    The variables' bounds, fixedness and start values, and the values of the
-    ``parameters`` (limit keys built as NLP parameters), only set ``lbx``,
-    ``ubx``, ``x0`` and ``p``; everything else — the engines, the envelope and
-    its limits, the settings, the objective, each variable's scale reference
-    and the strength band its nominal wire diameter picks — is in the key, so
-    two builds with one key are the same expressions.
+    The variables' bounds, fixedness and start values, the values of the
+    ``parameters`` (limit keys built as NLP parameters) and the back-offs of
+    the ``backoffs`` constraints only set ``lbx``, ``ubx``, ``x0`` and ``p``;
+    everything else — the engines, the envelope and its limits, the
+    settings, the objective, each variable's scale reference and the
+    strength band its nominal wire diameter picks — is in the key, so two
+    builds with one key are the same expressions.
     """
     if isinstance(scenarios, EngineTorque):
         scenarios = [Scenario(scenarios)]
     mat = sp.get_material(env.material)
     band = mat.bands.index(mat.band(variables["wire_diameter_m"].value)) if len(mat.bands) > 1 else 0
     limits = dataclasses.replace(env.limits, **{name: 0.0 for name in parameters})
+    if backoffs:
+        limits = dataclasses.replace(limits, backoff=tuple(b for b in limits.backoff if b.constraint not in backoffs))
     shape = {name: (v.ref,) for name, v in sorted(variables.items())}
     settings = dataclasses.replace(settings, progress=False)  # printing is a call option
     if settings.goal is not None:  # a target's value is a row bound only
         settings = dataclasses.replace(settings, goal=settings.goal.structure())
     blob = pickle.dumps((list(scenarios), dataclasses.replace(env, limits=limits), shape, band, settings,
-                         objective, tuple(parameters)), protocol=4)
+                         objective, tuple(parameters), tuple(backoffs)), protocol=4)
     return hashlib.sha1(blob).hexdigest()
 
 
@@ -1176,8 +1203,10 @@ class PreparedNLP:
 
     The derivative generation of ``casadi.nlpsol`` is most of a cold solve's
     cost, so the discrete spring candidates (``d`` and ``Na`` fixed by their
-    bounds), the ε levels of a Pareto sweep (the budget a parameter) and
-    repeated solves of one problem share it. Each call rebuilds the
+    bounds), the ε levels of a Pareto sweep (the budget a parameter), the
+    reliability loop's re-solves (each constraint's back-off a parameter,
+    :func:`backoff_parameters`) and repeated solves of one problem share it.
+    Each call rebuilds the
     expression graph (cheap) only to read the new bounds and start from the
     same code that built the first one.
 
@@ -1199,10 +1228,12 @@ class PreparedNLP:
     def __init__(self, scenarios, env: Envelope, variables: dict, settings: NLPSettings,
                  init: dict | None = None, objective: str = "weighted", parameters: tuple = (),
                  key: str | None = None):
-        self.key = key or structure_key(scenarios, env, variables, settings, objective, parameters)
-        self.scenarios, self.env, self.settings, self.objective = scenarios, env, settings, objective
         self.parameters = tuple(parameters)
-        self.built = build(scenarios, env, variables, settings, init, objective=objective, parameters=self.parameters)
+        self.backoffs = backoff_parameters(self.parameters)
+        self.key = key or structure_key(scenarios, env, variables, settings, objective, parameters, self.backoffs)
+        self.scenarios, self.env, self.settings, self.objective = scenarios, env, settings, objective
+        self.built = build(scenarios, env, variables, settings, init, objective=objective, parameters=self.parameters,
+                           backoffs=self.backoffs)
         self.nx = self.built.builder.vectors()[0].shape[0]
         self.solvers, self.callbacks = {}, {}
         self.setup_seconds = 0.0
@@ -1232,7 +1263,7 @@ class PreparedNLP:
 
     def solve(self, variables: dict, values: dict | None = None, init: dict | None = None,
               start: Start | None = None, label: str = "nlp", progress: bool = False,
-              settings: NLPSettings | None = None) -> NLPResult:
+              settings: NLPSettings | None = None, limits=None) -> NLPResult:
         """Solve for ``variables``' bounds and the parameters' ``values``, from ``start`` or ``init``.
 
         Parameters
@@ -1252,6 +1283,10 @@ class PreparedNLP:
             This solve's settings (default: the build's); they may differ from
             the build's only where :func:`structure_key` ignores them (a goal's
             target values: row bounds).
+        limits : design.constraints, optional
+            This solve's limits, whose back-offs (``backoff``) are given to the
+            back-off parameters (default: the build's); they may differ from
+            the build's only there.
 
         Returns
         -------
@@ -1267,9 +1302,11 @@ class PreparedNLP:
             raise ValueError(f"NLP parameters {values} must be finite")
         # each limit tightened as a number would be (margin + back-off), then handed to the NLP
         fraction = self.env.limits.limit_margin + self.env.backoff
-        pval = np.array([_tightened(n, float(values[n]), fraction) for n in self.parameters])
+        lim = self.env.limits if limits is None else limits
+        pval = np.array([_tightened(n, float(values[n]), fraction) for n in self.parameters]
+                        + [cons.backoff_of(lim, n) for n in self.backoffs])
         B = build(self.scenarios, self.env, variables, self.settings if settings is None else settings, init,
-                  objective=self.objective, parameters=self.parameters).builder
+                  objective=self.objective, parameters=self.parameters, backoffs=self.backoffs).builder
         x, g, lbx, ubx, x0, lbg, ubg = B.vectors()
         if x.shape[0] != self.nx:
             raise RuntimeError("the prepared NLP's structure changed (a build input missing from structure_key)")
@@ -1315,7 +1352,7 @@ class SolverCache:
         self.hits = self.misses = 0
 
     def get(self, scenarios, env, variables, settings, init=None, objective="weighted", parameters=()):
-        key = structure_key(scenarios, env, variables, settings, objective, parameters)
+        key = structure_key(scenarios, env, variables, settings, objective, parameters, backoff_parameters(parameters))
         if key in self.items:
             self.items.move_to_end(key)
             self.hits += 1
@@ -1348,7 +1385,9 @@ def solve(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     parameters : dict, optional
         Limit keys built as NLP parameters with their values (a Pareto
         sweep's ε budget): every value shares one solver. The envelope's own
-        value of such a key is not used.
+        value of such a key is not used. Each held constraint's back-off
+        (``env.limits.backoff``) is a parameter as well
+        (:func:`backoff_parameters`), its value read from ``env``.
     start : Start, optional
         A primal–dual start (a neighbour's ``NLPResult.start``), used when the
         structure matches.
@@ -1373,7 +1412,7 @@ def solve(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     names = tuple(sorted(parameters))
     prepared = (SOLVERS if cache is None else cache).get(scenarios, env, variables, settings, init, objective, names)
     res = prepared.solve(variables, parameters, init=init, start=start, label=label, progress=settings.progress,
-                         settings=settings)
+                         settings=settings, limits=env.limits)
     if res.status == "optimal":
         return res
     # diagnose: same constraints with one slack per inequality group (the parameters as numbers)

@@ -257,12 +257,13 @@ def warm_start(bound: BoundResult, engine: EngineTorque, env: Envelope, variable
     return {"lift_nodes": nodes, "omega_dev_rad_s": dw - dw.mean()}
 
 
-def neighbour_start(outcome) -> dict:
+def neighbour_start(outcome, primal_dual: bool = True) -> dict:
     """``init`` for :func:`solve_problem` from a solved neighbour (discrete candidates, sweep points).
 
     Named values (every scalar variable, the lift nodes, each scenario's speed
     deviation) for any NLP, and under ``nlp_start`` the neighbour's primal–dual
-    solution, which an NLP of the same structure starts from instead.
+    solution, which an NLP of the same structure starts from instead
+    (left out when ``primal_dual`` is false: the named values alone).
     """
     x = outcome.nlp.x
     init = {name: float(x[name][0]) for name in SCALAR_VARIABLES}
@@ -270,7 +271,8 @@ def neighbour_start(outcome) -> dict:
     devs = [np.asarray(x[k], dtype=float) for k in sorted((k for k in x if k.startswith("omega_dev_rad_s")),
                                                            key=lambda k: int(k.rsplit("_", 1)[-1]) if k[-1].isdigit() else 0)]
     init["omega_dev_rad_s"] = devs if len(devs) > 1 else devs[0]
-    init["nlp_start"] = outcome.nlp.start
+    if primal_dual:
+        init["nlp_start"] = outcome.nlp.start
     return init
 
 
