@@ -6,7 +6,6 @@ design, which divides the same largest torque (a second reading of it); the hole
 trigonometry in the DXF and the STEP solid's face count.
 """
 
-import dataclasses
 import math
 from pathlib import Path
 

@@ -1366,8 +1366,9 @@ def _signed_margin(c: Constraint, value, limit) -> float:
 
 
 def worst(c: Constraint, values) -> float:
+    """The least favourable of ``values`` for ``c`` (largest for a maximum), NaN when none is a number."""
     v = np.asarray(values, dtype=float)
-    if v.size == 0:
+    if v.size == 0 or np.all(np.isnan(v)):   # (nanmax of all NaN warns "All-NaN slice" and returns NaN)
         return math.nan
     return float(np.nanmax(v)) if c.kind == "max" else float(np.nanmin(v))
 

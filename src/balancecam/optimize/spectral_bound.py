@@ -169,7 +169,6 @@ def frozen_speed_swing(torque_Nm, step_rad: float) -> np.ndarray:
     (the load T_L = mean torque closes the cycle), the target the mechanism works against.
     """
     T = np.asarray(torque_Nm, dtype=float)
-    N = T.size
     W = cumulative_work(T - T.mean(), step_rad)[:-1]
     return W - W.mean()
 
