@@ -64,8 +64,7 @@ def test_warm_prepared_candidate_equals_a_fresh_cold_solve(continuous, monkeypat
     fresh_cache = nlp.SolverCache(0)
     real = nlp.solve
     monkeypatch.setattr(solve_mod, "nlp_solve", lambda *a, **k: real(*a, **{**k, "cache": fresh_cache, "start": None}))
-    cold = solve_problem(q, progress=False, init={k: v for k, v in neighbour_start(continuous).items()
-                                                  if k != "nlp_start"})
+    cold = solve_problem(q, progress=False, init=neighbour_start(continuous, primal_dual=False))
     assert fresh_cache.misses == 1 and not fresh_cache.items
     assert warm.status == cold.status == "optimal"
     assert warm.nlp.iterations < cold.nlp.iterations
@@ -83,7 +82,7 @@ def test_budget_as_parameter_equals_budget_as_number(continuous, monkeypatch):
     # not used): one start, two NLPs
     eps = 0.5 * continuous.evaluation.metrics["friction_loss_J_per_cycle"]
     p = coarse_problem()
-    start = {k: v for k, v in neighbour_start(continuous).items() if k != "nlp_start"}
+    start = neighbour_start(continuous, primal_dual=False)
     as_parameter = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps}, init=start)
     monkeypatch.setattr(solve_mod, "PARAMETER_KEYS", {})
     as_number = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps}, init=start)
