@@ -224,10 +224,16 @@ def test_coarse_front_writes_a_solve_format_folder_per_point(coarse_front):
 
 @pytest.fixture(scope="module")
 def two_point_front(coarse_front, tmp_path_factory):
-    """The coarse problem's 2-point front, serial in this process, default --designs (knee)."""
+    """The coarse problem's 2-point front, serial in this process, default --designs (knee), --start bound.
+
+    Each point from the convex bound's start, not the anchor's solution: on this coarse problem the
+    anchor (budget inactive, its multiplier zero) is a start IPOPT cannot use for the f_max/2 level, which
+    took 558 iterations (22 s) from it against 54 (2.3 s) from the bound's start.
+    """
     prob = coarse_front[0]
     out = tmp_path_factory.mktemp("pareto2") / "knee"
-    rc = balancecam(["pareto", str(prob), "--points", "2", "--workers", "1", "--compare", "none", "--out", str(out)])
+    rc = balancecam(["pareto", str(prob), "--points", "2", "--workers", "1", "--start", "bound", "--compare", "none",
+                     "--out", str(out)])
     assert rc == 0
     with open(out / "pareto.csv", newline="") as fh:
         return out, list(csv.DictReader(fh))
@@ -236,8 +242,8 @@ def two_point_front(coarse_front, tmp_path_factory):
 def test_default_sweep_writes_the_knee_folder_only_and_the_same_numbers(coarse_front, two_point_front):
     # --designs knee (the default): every point in pareto.csv, one design folder (written after
     # the sweep from the design its worker kept); serial in this process, the 2-point sweep's
-    # ε level is the 4-point sweep's f_max/2, started from the anchor here and from the 3/4 f_max
-    # point there: the same optimum to IPOPT's tolerance
+    # ε level is the 4-point sweep's f_max/2, started from the bound's start here and from the
+    # 3/4 f_max point there: the same optimum to IPOPT's tolerance
     prob, out, rows, summ = coarse_front
     knee_out, krows = two_point_front
     assert len(krows) == 2
@@ -255,9 +261,9 @@ def test_default_sweep_writes_the_knee_folder_only_and_the_same_numbers(coarse_f
 
 
 def test_dask_cluster_gives_the_in_process_numbers(coarse_front, two_point_front, tmp_path):
-    # Same tasks, same starts → the same IPOPT runs: the 2-point sweep's only ε level
-    # (f_max/2) starts from the anchor on the cluster and in this process, so the numbers
-    # must agree to round-off.
+    # Same tasks, same starts → the same IPOPT runs: both points of the 2-point sweep start
+    # from the convex bound's start (--start bound) on the cluster and in this process, so the
+    # numbers must agree to round-off.
     distributed = pytest.importorskip("dask.distributed")
     prob = coarse_front[0]
     rows = two_point_front[1]
@@ -265,7 +271,7 @@ def test_dask_cluster_gives_the_in_process_numbers(coarse_front, two_point_front
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=None,
                                   processes=True) as cluster:
         rc = balancecam(["pareto", str(prob), "--points", "2", "--scheduler", cluster.scheduler_address,
-                         "--compare", "none", "--html", "none", "--out", str(tmp_path / "dask")])
+                         "--start", "bound", "--compare", "none", "--html", "none", "--out", str(tmp_path / "dask")])
     assert rc == 0
     with open(tmp_path / "dask" / "pareto.csv", newline="") as fh:
         drows = list(csv.DictReader(fh))
@@ -295,7 +301,7 @@ def test_a_failing_comparison_still_writes_the_front(coarse_front, tmp_path, cap
     # gx120_idle has no [mechanism], so there is no thesis design to compare: a warning, and the front is written
     prob = coarse_front[0]
     out = tmp_path / "front"
-    rc = balancecam(["pareto", str(prob), "--points", "2", "--workers", "1", "--designs", "none",
+    rc = balancecam(["pareto", str(prob), "--points", "2", "--workers", "1", "--start", "bound", "--designs", "none",
                      "--compare", str(PROBLEMS / "gx120_idle.toml"), "--out", str(out)])
     assert rc == 0
     summ = json.loads((out / "pareto.json").read_text())
