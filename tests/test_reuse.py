@@ -154,18 +154,21 @@ def test_a_backoff_as_parameter_is_the_backoff_as_number():
         lag = built.objective + ca.dot(ca.DM(lam), g)
         f = ca.Function("f", [x, built.p], [g, ca.jacobian(g, x), ca.jtimes(ca.gradient(lag, x), x, ca.DM(v))])
         x_at = np.clip(x0 + 0.01 * np.abs(x0) * rng.standard_normal(x0.shape), lbx, ubx)
-        return [np.asarray(ca.densify(a)) for a in f(x_at, pv)]
+        return f(x_at, pv)
 
     state = rng.bit_generator.state
     num = functions(as_number, np.zeros(0))
     rng.bit_generator.state = state
     par = functions(as_parameter, pval)
     for a, b in zip(num, par):
+        # compared as nonzeros of one sparsity (the Jacobian is 8483 x 2541; dense, it took 25 s)
+        assert a.sparsity() == b.sparsity()
+        a, b = np.array(a.nonzeros()), np.array(b.nonzeros())
         np.testing.assert_allclose(b, a, rtol=1e-14, atol=1e-14 * np.max(np.abs(a)))
     # and the parameters do move the rows: with zero back-offs some rows differ
     rng.bit_generator.state = state
     unbacked = functions(as_parameter, np.zeros(len(names)))
-    assert not np.array_equal(unbacked[0], par[0])
+    assert not np.array_equal(np.array(unbacked[0]), np.array(par[0]))
 
 
 def test_reliability_resolve_reuses_the_prepared_nlp(continuous):
