@@ -51,8 +51,11 @@ def test_backoff_rule_brings_each_failing_check_to_its_share():
 
 
 def test_reliability_loop_reaches_its_share_on_fresh_draws():
-    # ground cam: only the spring's tolerances (its surge frequency) make the nominal design fail as built
-    problem = coarse_problem(VERY_COARSE, name="vc_reliable", tolerances__process="ground", tolerances__draws=200,
+    # ground cam: only the spring's tolerances (its surge frequency) make the nominal design fail as built.
+    # The engine and the check on a 2° step (the loop's 600 as-built draws are most of the test: 23 s at 1°,
+    # 17 s at 2°); the surge ratio that fails does not depend on the step
+    steps = tuple((k, "2.0" if k in ("crank_step_deg", "verify_step_deg") else v) for k, v in VERY_COARSE)
+    problem = coarse_problem(steps, name="vc_reliable", tolerances__process="ground", tolerances__draws=200,
                              constraints__reliability=0.99, constraints__reliability_draws=200)
     d = solve(problem, discrete=False)
     rel, ab = d.record["reliability"], d.record["as_built"]
