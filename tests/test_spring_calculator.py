@@ -96,3 +96,33 @@ def test_old_flag_spellings_still_work_but_are_not_advertised(capsys):
         main(["spring", "--help"])
     text = capsys.readouterr().out
     assert "--min-force-n N" in text and "--min-force-N" not in text and "--forcing-frequency-Hz" not in text
+
+
+def test_checks_are_the_registry_spring_rows_at_the_calculator_limits(capsys):
+    # issue 26 item 2: the calculator states no limit of its own; each check is a row of the registry's
+    # spring group (the rows the NLP and the design's check hold), evaluated with the calculator's limits.
+    from balancecam.constraints import SPRING_ROWS
+    rc, r = run_json(capsys, "--length-1-mm", f"{1.5 * IN}", "--length-2-mm", f"{1.0 * IN}",
+                     "--forcing-frequency-hz", "10")
+    assert rc == 0
+    by = {c["name"]: c for c in r["checks"]}
+    rows = {x for c in r["checks"] if c["row"] for x in ([c["row"]] if isinstance(c["row"], str) else c["row"])}
+    assert rows == set(SPRING_ROWS)
+    # Example 10-1's numbers, outside values for the rows: F2 = k (L0 - L2) = 4.12 lbf/in x 1.06 in and
+    # tau = K_B 8 F D / (pi d^3) with K_B = 1.124, D = 0.4005 in (1 %: k and K_B to three figures)
+    f2 = 4.12 * 1.06
+    tau = 1.124 * 8 * f2 * 0.4005 / (np.pi * 0.037 ** 3) * 1e-3   # kpsi
+    np.testing.assert_allclose(by["yield"]["value"] * 1e-6 / KPSI, tau, rtol=1e-2)
+    np.testing.assert_allclose(by["yield"]["limit"] * 1e-6 / KPSI, 145.8, rtol=2e-3)   # S_sy, Table 10-4's 0.2 %
+    # L0 = 2.06 in was chosen to reach S_sy at solid: below Shigley's 1.2 at solid, a WARN, not a FAIL
+    assert by["set_at_solid"]["status"] == "WARN" and by["yield"]["status"] == "PASS"
+    np.testing.assert_allclose(by["set_at_solid"]["value"] * 1e-6 / KPSI, 145.8, rtol=1e-2)
+    np.testing.assert_allclose(by["set_at_solid"]["limit"] * 1e-6 / KPSI, 145.8 / 1.2, rtol=2e-3)
+    # solid and clash allowance are one row, (L0 - Ls)/s2 - 1 = (2.06 - 0.500)/1.06 - 1, at limits 0 and 0.15
+    # (0.2 %: Ls = 13.5 d = 0.4995 in against the example's rounded 0.500 in)
+    for name, limit in (("solid", 0.0), ("clash_allowance", 0.15)):
+        np.testing.assert_allclose(by[name]["value"], (2.06 - 0.500) / 1.06 - 1, rtol=2e-3)
+        assert by[name]["limit"] == limit and by[name]["status"] == "PASS"
+    # the surge row is the surge frequency over the forcing frequency against Shigley's 15 x
+    np.testing.assert_allclose(by["surge"]["value"], r["surge_frequency_Hz"] / 10.0, rtol=1e-12)
+    assert by["surge"]["limit"] == 15.0

@@ -618,7 +618,7 @@ def _smooth_min(a, b, eps):
 
 def design_quantities(*, d, D, Na, L0, preload_N, rate_N_per_m, lift_min_m, lift_max_m, force_min_N, force_max_N,
                       material, ends, end_condition, peened, lim, nominal_wire_m, top_harmonic_Hz, hw: Hardware,
-                      **extra):
+                      dynamic_coil_gaps: bool = True, **extra):
     """The design's scalar quantities: spring forces, stresses, sizes (NumPy or CasADi).
 
     Parameters
@@ -633,14 +633,19 @@ def design_quantities(*, d, D, Na, L0, preload_N, rate_N_per_m, lift_min_m, lift
         Extremes of the coil force over the cycle and the speed range,
         surge included [N] (the NLP passes P + k s ∓ its surge bound, the check
         the wave-equation solution).
-    material, ends, end_condition, peened : str, str, str, bool
-        Spring material key, end type, end condition for buckling, shot-peened.
+    material, ends, end_condition, peened : str or SpringMaterial, str, str, bool
+        Spring material (key or data), end type, end condition for buckling, shot-peened.
     lim : ConstraintsConfig
     nominal_wire_m : float
         Wire diameter that picks the strength band of multi-band materials [m].
     top_harmonic_Hz : float
         Frequency of the lift's highest harmonic at the top speed [Hz].
     hw : Hardware
+        The mechanism's hardware (``None`` for a spring alone: the spring rows do not read it).
+    dynamic_coil_gaps : bool
+        The EN 13906-1 minimum sum of coil gaps for dynamic loading (1.5 × the
+        static one); the mechanism's spring is always dynamically loaded, the
+        ``spring`` calculator may be given one static load.
     **extra
         Sizes passed through to the records (``outer_radius_m``,
         ``base_circle_radius_m``, ``hub_radius_m``, ``guide_overhang_m``,
@@ -659,7 +664,7 @@ def design_quantities(*, d, D, Na, L0, preload_N, rate_N_per_m, lift_min_m, lift
              shear_ultimate_Pa=strengths["shear_ultimate_Pa"], top_harmonic_Hz=top_harmonic_Hz,
              surge_frequency_Hz=sp.surge_frequency(d, D, Na, mat.shear_modulus_Pa, mat.density_kg_m3),
              coil_gap_sum_m=L0 - y_max - Ls,
-             min_coil_gap_sum_m=surge.en13906_min_coil_gap_sum(D, d, Na, dynamic=True),
+             min_coil_gap_sum_m=surge.en13906_min_coil_gap_sum(D, d, Na, dynamic=dynamic_coil_gaps),
              buckling_margin_args=(y_max, L0, D, mat.youngs_modulus_Pa, mat.shear_modulus_Pa, alpha),
              fatigue_margin_args=(
                  force_min_N, force_max_N, d, D, strengths["shear_ultimate_Pa"], lim.fatigue_criterion,
@@ -1401,6 +1406,39 @@ def cam_records(q_geometry: dict, *, base_circle_radius_m: float, hub_radius_m: 
         c = BY_NAME[name]
         limit = c.limit(q, lim)
         out[name] = record(c, worst(c, c.value(q)), limit, limit)
+    return out
+
+
+#: The registry's spring rows: the ``spring`` calculator checks one spring and working range with these
+#: (:func:`spring_records`), the design's check with every other row as well.
+SPRING_ROWS = tuple(c.name for c in REGISTRY if c.group == "spring")
+
+
+def spring_records(q_design: dict, lim) -> dict:
+    """The enabled :data:`SPRING_ROWS` of the registry for one spring and its working range (NumPy).
+
+    Parameters
+    ----------
+    q_design : dict
+        :func:`design_quantities` of the spring (its forces, the working
+        range's deflections, the highest forcing frequency as
+        ``top_harmonic_Hz``).
+    lim : ConstraintsConfig
+        The limits (``static_safety_factor``, ``fatigue_safety_factor``,
+        ``buckling_safety_factor``, ``clash_allowance``, ``en13906_coil_gaps``,
+        ``min_spring_index``, ``max_spring_index``, ``min_surge_ratio``).
+
+    Returns
+    -------
+    dict
+        name → :func:`record`, with no margin taken off the limits (a calculator states the limit it was given).
+    """
+    out = {}
+    for name in SPRING_ROWS:
+        c = BY_NAME[name]
+        if c.enabled(lim, q_design):
+            limit = c.limit(q_design, lim)
+            out[name] = record(c, c.value(q_design), limit, limit)
     return out
 
 

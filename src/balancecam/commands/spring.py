@@ -15,9 +15,10 @@ import dataclasses
 import json
 import math
 
+from .. import constraints as cons
 from .. import spring
+from ..config.design import ConstraintsConfig
 from ..spring_sheet import spring_report
-from ..elements.surge import en13906_min_coil_gap_sum
 from ..errors import UserError
 
 MM = 1e-3
@@ -252,8 +253,60 @@ def _range(args, geometry) -> tuple[dict, str]:
     return {"min_deflection_m": y1, "max_deflection_m": y2}, way
 
 
-def checks(report: dict, geometry: spring.SpringGeometry, *, loading: str, forcing_hz=None) -> list[dict]:
-    """PASS / FAIL / WARN lines of a spring report.
+def _limits(args_stress_factor: str, fatigue: str, *, warn: bool, forcing_hz) -> ConstraintsConfig:
+    """The calculator's limits for the registry's spring rows: what FAILs (``warn=False``) or WARNs.
+
+    FAIL: yield at the largest force, fatigue and buckling at a safety of 1, no deflection past solid
+    (clash allowance 0), the EN 13906-1 coil gaps, surge at :data:`balancecam.spring.SURGE_RATIO` × the
+    forcing frequency. WARN: Shigley's recommended ranges (sec. 10-7): clash allowance
+    :data:`~balancecam.spring.CLASH_ALLOWANCE`, safety :data:`~balancecam.spring.SOLID_SAFETY` when closed
+    solid, index :data:`~balancecam.spring.INDEX_RANGE`.
+    """
+    lo, hi = spring.INDEX_RANGE if warn else (1.0, math.inf)
+    return dataclasses.replace(
+        ConstraintsConfig(), stress_correction=args_stress_factor, fatigue_criterion=fatigue,
+        static_safety_factor=spring.SOLID_SAFETY if warn else 1.0, fatigue_safety_factor=1.0,
+        buckling_safety_factor=1.0, clash_allowance=spring.CLASH_ALLOWANCE if warn else 0.0,
+        en13906_coil_gaps=True, min_spring_index=lo, max_spring_index=hi,
+        min_surge_ratio=spring.SURGE_RATIO if forcing_hz is not None else 0.0)
+
+
+def spring_quantities(report: dict, geometry: spring.SpringGeometry, lim: ConstraintsConfig, *, peened: bool,
+                      loading: str, forcing_hz=None) -> dict:
+    """The registry's spring quantities (:func:`balancecam.constraints.design_quantities`) of a working range.
+
+    The working range F1 -> F2 is the mechanism's preload (F1) and lift (the deflection s2 − s1); the
+    highest forcing frequency takes the place of the lift's top harmonic at top speed.
+    """
+    y1, y2 = report["min_deflection_m"], report["max_deflection_m"]
+    return cons.design_quantities(
+        d=geometry.wire_diameter_m, D=geometry.mean_diameter_m, Na=geometry.active_coils,
+        L0=geometry.free_length_m, preload_N=report["min_force_N"], rate_N_per_m=report["rate_N_per_m"],
+        lift_min_m=0.0, lift_max_m=y2 - y1, force_min_N=report["min_force_N"], force_max_N=report["max_force_N"],
+        material=geometry.material, ends=geometry.ends, end_condition=geometry.end_support, peened=peened, lim=lim,
+        nominal_wire_m=geometry.wire_diameter_m, top_harmonic_Hz=math.nan if forcing_hz is None else forcing_hz,
+        hw=None, dynamic_coil_gaps=loading == "dynamic")
+
+
+#: The calculator's checks: (name, registry row, WARN only, what it says). ``solid`` and
+#: ``clash_allowance`` are one row at two limits, as are ``yield`` and ``set_at_solid``'s stress rows.
+CHECKS = (
+    ("solid", "spring_clash_allowance", False, "no deflection past solid: (L0 − Ls)/s2 − 1"),
+    ("coil_gap", "spring_coil_gap_m", False, "sum of coil gaps at L2 ≥ EN 13906-1 S_a"),
+    ("yield", "spring_max_shear_stress_Pa", False, "shear stress at F2 ≤ S_sy"),
+    ("fatigue", "spring_fatigue_safety_factor", False, "fatigue safety (Zimmerli data)"),
+    ("buckling", "spring_buckling_safety", False, "buckling deflection over s2 (Eq. 32)"),
+    ("surge", "spring_surge_ratio", False, "surge frequency over the forcing frequency"),
+    ("min_force", "spring_min_force_N", False, "the spring stays compressed: F1 ≥ 0"),
+    ("index", ("spring_index_min", "spring_index_max"), True, "spring index D/d, recommended range"),
+    ("clash_allowance", "spring_clash_allowance", True, "clash allowance (F_solid/F2 − 1), recommended"),
+    ("set_at_solid", "spring_solid_shear_stress_Pa", True, "shear stress at solid ≤ S_sy / 1.2: no set when closed"),
+)
+
+
+def checks(report: dict, geometry: spring.SpringGeometry, *, loading: str, forcing_hz=None,
+           stress_factor: str = "bergstrasser", fatigue: str = "goodman", peened: bool = False) -> list[dict]:
+    """PASS / FAIL / WARN lines of a spring report: the registry's spring rows with the calculator's limits.
 
     Parameters
     ----------
@@ -263,66 +316,73 @@ def checks(report: dict, geometry: spring.SpringGeometry, *, loading: str, forci
     loading : {"static", "dynamic"}
         For the EN 13906-1 minimum sum of coil gaps (dynamic: 1.5 x).
     forcing_hz : float, optional
-        Highest forcing frequency [Hz].
+        Highest forcing frequency [Hz] (no surge check without it).
+    stress_factor, fatigue, peened
+        The stress correction, fatigue criterion and wire finish of the report.
 
     Returns
     -------
     list of dict
-        ``name, status ("PASS"|"FAIL"|"WARN"), value, limit, unit, text``.
-        FAIL: the spring cannot do the job (past solid, yield at the largest
-        force, fatigue, buckling, coil gap, surge); WARN: outside Shigley's
-        recommended ranges (index 4-12, 3-15 active coils, clash allowance
-        0.15, safety 1.2 at solid).
+        ``name, status ("PASS"|"FAIL"|"WARN"), value, limit, unit, row, text``: each a row of
+        :data:`balancecam.constraints.REGISTRY` (``row``) evaluated by
+        :func:`balancecam.constraints.spring_records` with the limits of :func:`_limits`, value and limit in
+        the row's unit; ``coils`` (Shigley's 3-15 active coils) is the one recommendation no row states
+        (the NLP bounds the coils as a design variable).
+        FAIL: the spring cannot do the job; WARN: outside Shigley's recommended ranges.
     """
-    r = report
+    recs = {}
+    for warn in (False, True):
+        lim = _limits(stress_factor, fatigue, warn=warn, forcing_hz=forcing_hz)
+        q = spring_quantities(report, geometry, lim, peened=peened, loading=loading, forcing_hz=forcing_hz)
+        recs[warn] = cons.spring_records(q, lim)
     out = []
-
-    def add(name, ok, value, limit, unit, text, warn_only=False):
-        out.append({"name": name, "status": "PASS" if ok else ("WARN" if warn_only else "FAIL"),
-                    "value": value, "limit": limit, "unit": unit, "text": text})
-
-    y_solid = r["free_length_m"] - r["solid_length_m"]
-    add("solid", r["max_deflection_m"] <= y_solid * (1 + 1e-9), r["max_deflection_m"], y_solid, "m",
-        f"max deflection {r['max_deflection_m'] / MM:.3f} mm (L2 = {(r['free_length_m'] - r['max_deflection_m']) / MM:.3f}"
-        f" mm) ≤ {y_solid / MM:.3f} mm to solid (Ls = {r['solid_length_m'] / MM:.3f} mm)")
-    sa = float(en13906_min_coil_gap_sum(geometry.mean_diameter_m, geometry.wire_diameter_m, geometry.active_coils,
-                                        dynamic=loading == "dynamic"))
-    gaps = y_solid - r["max_deflection_m"]
-    add("coil_gap", gaps >= sa, gaps, sa, "m",
-        f"sum of coil gaps at L2 {gaps / MM:.3f} mm ≥ EN 13906-1 S_a {sa / MM:.3f} mm ({loading})")
-    add("yield", r["static_safety_factor"] >= 1.0, r["static_safety_factor"], 1.0, "-",
-        f"shear stress at F2 {r['max_shear_stress_Pa'] / 1e6:.1f} MPa ≤ S_sy {r['torsional_yield_Pa'] / 1e6:.1f} MPa "
-        f"(safety {r['static_safety_factor']:.3g})")
-    if r["fatigue_safety_factor"] is not None:
-        add("fatigue", r["fatigue_safety_factor"] >= 1.0, r["fatigue_safety_factor"], 1.0, "-",
-            f"fatigue safety ({r['fatigue_criterion']}, {'peened' if r['peened'] else 'unpeened'}, Zimmerli) "
-            f"{r['fatigue_safety_factor']:.3g} (limit ≥ 1)")
-    if r["critical_deflection_m"] is not None:
-        add("buckling", r["max_deflection_m"] < r["critical_deflection_m"], r["max_deflection_m"],
-            r["critical_deflection_m"], "m",
-            f"max deflection {r['max_deflection_m'] / MM:.3f} mm < buckling deflection "
-            f"{r['critical_deflection_m'] / MM:.3f} mm ({r['end_support']})")
-    else:
-        add("buckling", True, None, None, "m", f"absolutely stable ({r['end_support']}, L0 below "
-                                             f"{r['stable_free_length_m'] / MM:.1f} mm)")
-    if forcing_hz is not None:
-        add("surge", r["surge_frequency_Hz"] >= spring.SURGE_RATIO * forcing_hz, r["surge_frequency_Hz"],
-            spring.SURGE_RATIO * forcing_hz, "Hz",
-            f"surge frequency {r['surge_frequency_Hz']:.1f} Hz ≥ {spring.SURGE_RATIO:g} × forcing {forcing_hz:g} Hz")
-    lo, hi = spring.INDEX_RANGE
-    add("index", lo <= r["spring_index"] <= hi, r["spring_index"], [lo, hi], "-",
-        f"spring index {r['spring_index']:.3g} (recommended {lo:g}-{hi:g})", warn_only=True)
+    for name, rows, warn, text in CHECKS:
+        rows = (rows,) if isinstance(rows, str) else rows
+        if name == "fatigue" and report["fatigue_safety_factor"] is None:
+            continue   # one static load: no stress amplitude, no fatigue
+        got = [recs[warn][r] for r in rows if r in recs[warn]]
+        if not got:
+            continue   # disabled (no forcing frequency: no surge check)
+        ok = all(r["satisfied"] for r in got)
+        value = _finite_or_none(got[0]["value"])
+        limit = got[0]["limit"] if len(got) == 1 else [r["limit"] for r in got]
+        f, unit = got[0]["show_factor"], got[0]["show_unit"]
+        shown = " / ".join(("≤ " if r["kind"] == "max" else "≥ ") + f"{r['limit'] * f:.4g}" for r in got)
+        value_text = "inf" if value is None else f"{value * f:.4g}"
+        more = _DETAILS.get(name, lambda r, lo: "")(report, loading)
+        out.append({"name": name, "status": "PASS" if ok else ("WARN" if warn else "FAIL"), "value": value,
+                    "limit": limit, "unit": got[0]["unit"], "row": rows[0] if len(rows) == 1 else list(rows),
+                    "text": f"{text}: {value_text} {unit} {shown} {unit}".replace("  ", " ").rstrip()
+                            + (f" ({more})" if more else "")})
     lo, hi = spring.ACTIVE_COILS_RANGE
-    add("coils", lo <= r["active_coils"] <= hi, r["active_coils"], [lo, hi], "-",
-        f"active coils {r['active_coils']:g} (recommended {lo:g}-{hi:g})", warn_only=True)
-    add("clash_allowance", r["clash_allowance"] >= spring.CLASH_ALLOWANCE, r["clash_allowance"],
-        spring.CLASH_ALLOWANCE, "-",
-        f"clash allowance (F_solid/F2 - 1) {r['clash_allowance']:.3g} (recommended ≥ {spring.CLASH_ALLOWANCE:g})", warn_only=True)
-    add("set_at_solid", r["solid_safety_factor"] >= spring.SOLID_SAFETY, r["solid_safety_factor"],
-        spring.SOLID_SAFETY, "-",
-        f"safety at solid {r['solid_safety_factor']:.3g} (recommended ≥ {spring.SOLID_SAFETY:g}: no set when closed)",
-        warn_only=True)
+    out.append({"name": "coils", "status": "PASS" if lo <= report["active_coils"] <= hi else "WARN",
+                "value": report["active_coils"], "limit": [lo, hi], "unit": "-", "row": None,
+                "text": f"active coils {report['active_coils']:g} (recommended {lo:g}-{hi:g})"})
     return out
+
+
+#: What each check's line adds from the report (lengths in mm, the safeties the sheet shows).
+_DETAILS = {
+    "solid": lambda r, loading: (f"s2 {r['max_deflection_m'] / MM:.3f} mm, L2 = "
+                                 f"{(r['free_length_m'] - r['max_deflection_m']) / MM:.3f} mm; "
+                                 f"{(r['free_length_m'] - r['solid_length_m']) / MM:.3f} mm to solid, "
+                                 f"Ls = {r['solid_length_m'] / MM:.3f} mm"),
+    "coil_gap": lambda r, loading: loading,
+    "yield": lambda r, loading: f"static safety {r['static_safety_factor']:.3g}",
+    "fatigue": lambda r, loading: f"{r['fatigue_criterion']}, {'peened' if r['peened'] else 'unpeened'}",
+    "buckling": lambda r, loading: (f"buckling deflection {r['critical_deflection_m'] / MM:.3f} mm, {r['end_support']}"
+                                    if r["critical_deflection_m"] is not None else
+                                    f"absolutely stable: {r['end_support']}, L0 below "
+                                    f"{r['stable_free_length_m'] / MM:.1f} mm"),
+    "surge": lambda r, loading: f"surge frequency {r['surge_frequency_Hz']:.1f} Hz",
+    "set_at_solid": lambda r, loading: f"safety at solid {r['solid_safety_factor']:.3g}",
+}
+
+
+def _finite_or_none(x):
+    """``x`` as a float, ``None`` for an infinite value (an absolutely stable spring: JSON has no inf)."""
+    x = float(x)
+    return x if math.isfinite(x) else None
 
 
 #: (label, key, scale, unit, format) rows of the readable sheet.
@@ -419,7 +479,8 @@ def run(args) -> int:
     loading = args.loading or ("static" if way in ("force", "deflection", "length") else "dynamic")
     report["material_source"] = geometry.material_data.source
     report["material_name"] = geometry.material_data.name
-    report["checks"] = checks(report, geometry, loading=loading, forcing_hz=args.forcing_frequency_hz)
+    report["checks"] = checks(report, geometry, loading=loading, forcing_hz=args.forcing_frequency_hz,
+                              stress_factor=args.stress_factor, fatigue=args.fatigue, peened=args.peened)
     failed = [c["name"] for c in report["checks"] if c["status"] == "FAIL"]
     report["verdict"] = "FAIL" if failed else "PASS"
     if args.json:
