@@ -26,7 +26,7 @@ LAYERS = (
     ("design model", {"balancecam.constraints"}, ()),
     ("config", set(), ("balancecam.config",)),
     ("check", {"balancecam.design", "balancecam.seed", "balancecam.asbuilt", "balancecam.flywheel_study",
-               "balancecam.simulate", "balancecam.phasing"}, ()),
+               "balancecam.simulate", "balancecam.phasing", "balancecam.cam_check"}, ()),
     ("I/O", {"balancecam.problem", "balancecam.record", "balancecam.report", "balancecam.export",
              "balancecam.export_check", "balancecam.export_outline", "balancecam.export_step", "balancecam.export_writers",
              "balancecam.drawing"}, ()),

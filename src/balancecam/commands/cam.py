@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import dataclasses
 import math
 import re
 import sys
@@ -11,9 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import cam, constraints as cons, export, export_writers
-from ..config.design import ConstraintsConfig
-from ..elements import hub as hub_el
+from .. import cam, export, export_writers
+from ..cam_check import lift_table_check
 from ..elements.contact import CAM_MATERIALS
 from ..errors import UserError
 from ..output import check_out, result_dir, write_csv, write_json
@@ -210,58 +208,15 @@ def run(args):
     if not abs(e) < r0:
         raise UserError(f"--offset-mm: |{args.offset_mm}| must be below the prime circle {r0 * 1e3:g} mm")
     export.check_cam_size(s, r0, rr, "LIFT.csv", names=(size_flag, "--roller-radius-mm"))
-    chk = cam.profile_check(lift, r0, rr, e, g)
-    through_centre = chk["min_pitch_radius_m"] <= rr
-    if through_centre:  # the roller reaches past the cam centre: no cam surface there, whatever the curvature
-        chk["undercut"] = True
-    if chk["min_along_axis_m"] <= 0:
-        raise UserError(f"lift table: lift {chk['lift_min_m'] * 1e3:.3f} mm takes the roller centre through the "
-                        f"cam centre with prime circle {r0 * 1e3:g} mm")
-    kw = None if args.keyway_width_mm is None else args.keyway_width_mm * 1e-3
-    kd = None if args.keyway_depth_mm is None else args.keyway_depth_mm * 1e-3
-    bore = args.bore_mm * 1e-3
-    if kw == 0 or kd == 0:  # a plain bore
-        kw, kd = 0.0, 0.0
-    if kw is None or kd is None:
-        try:
-            dkw, dkd = hub_el.keyway_for_bore(bore)
-        except UserError:
-            if not chk["undercut"]:
-                raise
-            dkw, dkd = 0.0, 0.0  # no drawing of an undercut cam: the keyway does not matter
-        kw = dkw if kw is None else kw
-        kd = dkd if kd is None else kd
-    hub_r = 0.5 * bore + (kd if kw > 0 and kd > 0 else 0.0)
-    # the registry's cam rows with the flags' limits, on the check's grid
-    q_geo = cons.lift_geometry_quantities(lift, base_radius_m=r0, roller_radius_m=rr, offset_m=e)
-    lim = dataclasses.replace(ConstraintsConfig(), max_pressure_angle_deg=args.max_pressure_angle_deg,
-                              min_surface_curvature_radius_m=args.min_curvature_radius_mm * 1e-3,
-                              min_web_m=args.min_web_mm * 1e-3)
-    rec = cons.cam_records(q_geo, base_circle_radius_m=chk["base_circle_radius_m"], hub_radius_m=hub_r, lim=lim)
-    limit = args.max_pressure_angle_deg
-    pa, cu, hb = rec["max_pressure_angle_deg"], rec["min_surface_curvature_radius_m"], rec["min_hub_web_m"]
-    psi, rho, web = pa["value"], cu["value"], hb["value"]
-    undercut = chk["undercut"]
-    checks = {
-        "pressure_angle": {"value": psi, "limit": limit, "kind": "max", "unit": "deg", "ok": pa["satisfied"],
-                           "text": f"max |pressure angle| {psi:.2f}° at cam {chk['max_abs_pressure_angle_at_cam_deg']:.1f}°"
-                                   f" (limit ≤ {limit:g}°)"},
-        "curvature": {"value": rho, "limit": cu["limit"], "kind": "min", "unit": "m",
-                      "ok": (not undercut) and cu["satisfied"],
-                      "text": f"min convex surface radius of curvature {rho * 1e3:.2f} mm (limit ≥ "
-                              f"{args.min_curvature_radius_mm:g} mm)"},
-        "undercut": {"value": chk["min_undercut_margin"], "limit": 0.0, "kind": "min", "unit": "-",
-                     "ok": not undercut,
-                     "text": f"undercut margin 1 − r κ_p = {chk['min_undercut_margin']:.3f} (limit > 0)"
-                             + (f"; the roller ({rr * 1e3:g} mm) is larger than the smallest pitch radius "
-                                f"{chk['min_pitch_radius_m'] * 1e3:.3g} mm: the surface would pass through the "
-                                f"cam centre" if through_centre else "")},
-        "hub": {"value": web, "limit": hb["limit"], "kind": "min", "unit": "m", "ok": hb["satisfied"],
-                "text": f"hub web {web * 1e3:.2f} mm = base circle {chk['base_circle_radius_m'] * 1e3:.2f} − "
-                        f"(bore/2 + keyway) {hub_r * 1e3:.2f} (limit ≥ {args.min_web_mm:g} mm)"},
-    }
-    failed = [k for k, c in checks.items() if not c["ok"]]
-    verdict = "FAIL" if failed else "PASS"
+    res = lift_table_check(lift, r0, rr, e, g, bore_m=args.bore_mm * 1e-3,
+                           keyway_width_m=None if args.keyway_width_mm is None else args.keyway_width_mm * 1e-3,
+                           keyway_depth_m=None if args.keyway_depth_mm is None else args.keyway_depth_mm * 1e-3,
+                           max_pressure_angle_deg=args.max_pressure_angle_deg,
+                           min_curvature_radius_m=args.min_curvature_radius_mm * 1e-3,
+                           min_web_m=args.min_web_mm * 1e-3)
+    chk, checks, failed, verdict = res["geometry"], res["checks"], res["failed"], res["verdict"]
+    kw, kd, bore = res["keyway_width_m"], res["keyway_depth_m"], args.bore_mm * 1e-3
+    psi, limit = checks["pressure_angle"]["value"], args.max_pressure_angle_deg
     check = {
         "verdict": verdict, "failed": failed,
         "inputs": {"lift_table": str(args.lift_csv), "base_circle_m": chk["base_circle_radius_m"],
