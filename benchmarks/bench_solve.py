@@ -15,10 +15,13 @@ Two solvers on one problem, in one process:
     periodic steady state with :func:`balancecam.dynamics.periodic_speed` on the
     NLP's 2° crank grid, the plate's inertia from the lift), the same objective
     (crank-angle variance of the speed) and the same constraint set and limits:
-    every row of :data:`balancecam.constraints.REGISTRY` at the same states as
-    the NLP (the operating point, both ends of the speed range), evaluated with
-    NumPy through the registry's own functions, with the NLP's margin and
-    back-off; scipy's default finite-difference gradients.
+    every row of :data:`balancecam.constraints.REGISTRY` the NLP holds, at the
+    same states as the NLP (the operating point, both ends of the speed range,
+    with the coil's surge bound, the ISO 281 damage sums and the bushes' p·v as
+    ``optimize.nlp`` writes them), evaluated with NumPy through the registry's
+    own functions, with the NLP's margin and back-off; scipy's default
+    finite-difference gradients. At balancecam's optimum the formulation gives
+    the NLP's variance and meets its rows (printed as a check).
 
 Both start from the NLP's own start: the lift the convex relaxation suggests
 (:func:`balancecam.optimize.solve.warm_start`, computed from the bound of run
@@ -56,7 +59,7 @@ from balancecam import spring as sp
 from balancecam.design import evaluate, mechanism_from_problem
 from balancecam.dynamics import periodic_speed
 from balancecam.optimize.lift import LiftBasis, NodeLift
-from balancecam.optimize.nlp import _band, full_coefficients
+from balancecam.optimize.nlp import _band, full_coefficients, spring_quantities
 from balancecam.optimize.solve import envelope, solve_problem, stock_thickness, warm_start
 from balancecam.problem import load_problem
 
@@ -151,61 +154,109 @@ class SingleShooting:
         return tuple(E @ hc for E in self.E), hc  # (s, s_phi, s_phi2) on the grid, the coefficients
 
     def spring(self, z: Design):
-        k = float(sp.rate(z.wire_diameter_m, z.mean_diameter_m, z.active_coils, self.mat.shear_modulus_Pa))
-        m_spring = float(sp.wire_mass(z.wire_diameter_m, z.mean_diameter_m, z.active_coils, self.mat.density_kg_m3))
-        return k, m_spring
+        """(rate [N/m], spring mass [kg], follower mass with the spring's share [kg]): the NLP's own function."""
+        q = spring_quantities({"wire_diameter_m": z.wire_diameter_m, "mean_diameter_m": z.mean_diameter_m,
+                               "active_coils": z.active_coils, "free_length_m": z.free_length_m,
+                               "preload_N": z.preload_N}, self.env, nominal_d=self.variables["wire_diameter_m"].value)
+        return float(q["rate"]), float(q["spring_mass"]), float(q["mass"])
 
-    def state_kw(self, z: Design, k, m_spring):
+    def _plate(self, z: Design, s):
+        """The NLP's plate (optimize.nlp._plate): J = ρ t ¼∮ r⁴ dψ on the grid less the bore, and m e = |ρ t ⅓∮ r³ e^{iψ} dψ|."""
+        hw = self.env.hardware
+        r = z.base_radius_m + s - self.env.roller_radius_m
+        rho_t = hw.cam_material.density_kg_m3 * z.plate_thickness_m
+        dphi = 2 * math.pi / s.size
+        plate = rho_t * 0.25 * float(np.sum(r**4)) * dphi - 0.5 * rho_t * math.pi * (0.5 * hw.bore_diameter_m) ** 4
+        unbalance = 0.0
+        if cons.is_limited(self.env.limits.max_shaking_force_N):
+            phi = self.eng.theta_rad / self.g + self.env.phase_rad
+            mx = rho_t / 3.0 * dphi * float(np.sum(r**3 * np.cos(phi)))
+            my = rho_t / 3.0 * dphi * float(np.sum(r**3 * np.sin(phi)))
+            unbalance = math.sqrt(mx * mx + my * my + 1e-12)
+        return plate, unbalance
+
+    def state_kw(self, z: Design, k, m_spring, mass, unbalance):
         return dict(params=self.env, hw=self.env.hardware, rate_N_per_m=k, preload_N=z.preload_N,
-                    mass_kg=self.env.follower_mass_kg + m_spring / 3.0, base_radius_m=z.base_radius_m,
-                    spring_mass_kg=m_spring, plate_thickness_m=z.plate_thickness_m)
+                    mass_kg=mass, base_radius_m=z.base_radius_m, spring_mass_kg=m_spring,
+                    plate_thickness_m=z.plate_thickness_m, unbalance_kg_m=unbalance)
 
     def inertia(self, z: Design, s):
-        hw = self.env.hardware
-        # the NLP's plate (optimize.nlp._plate): J = rho t 1/4 oint r^4 dpsi on the grid, r = R0 + s - R_r
-        r = z.base_radius_m + s - self.env.roller_radius_m
-        plate = hw.cam_material.density_kg_m3 * z.plate_thickness_m * 0.25 * float(np.sum(r**4)) * (2 * math.pi / s.size)
-        plate -= 0.5 * hw.cam_material.density_kg_m3 * z.plate_thickness_m * math.pi * (0.5 * hw.bore_diameter_m) ** 4
-        return self.eng.inertia_kg_m2 + self.env.added_inertia_kg_m2 + plate / self.g**2
+        plate, _ = self._plate(z, s)
+        return (self.eng.inertia_kg_m2 + self.env.added_inertia_kg_m2 + plate / self.g**2
+                + self.variables["flywheel_inertia_kg_m2"].value)
+
+    def amplitudes(self, hc):
+        """√(a_n² + b_n² + 1e-12), n = 1..H, of the smoothed lift's coefficients (the NLP's surge amplitudes)."""
+        K = self.nodes // 2
+        H = K if self.env.max_harmonic <= 0 else min(self.env.max_harmonic, K)
+        amps = []
+        for n in range(1, H + 1):
+            a = hc[int(np.nonzero(self.band == n)[0][0])]
+            ib = np.nonzero(self.band == K + n)[0]
+            b = hc[int(ib[0])] if ib.size else 0.0
+            amps.append(math.sqrt(a * a + b * b + 1e-12))
+        return amps, H
+
+    def coil_bound(self, z: Design, hc, k, omega):
+        """The NLP's bound on the coil's force beyond the lumped spring at crank speed ``omega`` [N]."""
+        amps, _ = self.amplitudes(hc)
+        f1 = float(sp.surge_frequency(z.wire_diameter_m, z.mean_diameter_m, z.active_coils, self.mat.shear_modulus_Pa,
+                                      self.mat.density_kg_m3))
+        f_cam = float(omega) / (2 * math.pi) / self.g
+        return cons.coil_end_excess_bound(amps, k, f_cam, f1, math.pi / max(self.env.limits.min_surge_ratio, 1.05),
+                                          self.env.hardware.spring_damping_ratio)
 
     def simulate(self, z: Design):
         (s, s_phi, s_phi2), hc = self.lift(z)
-        k, m_spring = self.spring(z)
+        k, m_spring, mass = self.spring(z)
         geo = cons.geometry_quantities(s, s_phi, s_phi2, base_radius_m=z.base_radius_m,
                                        roller_radius_m=self.env.roller_radius_m, offset_m=self.env.offset_m)
-        kw = self.state_kw(z, k, m_spring)
+        kw = self.state_kw(z, k, m_spring, mass, self._plate(z, s)[1])
+        bound = self.coil_bound(z, hc, k, self.eng.omega_mean_rad_s)
 
         def net_torque(theta, omega):
-            return self.eng.torque(omega) - cons.state_quantities(geo, omega, **kw)["torque_Nm"]
+            return self.eng.torque(omega) - cons.state_quantities(geo, omega, **kw, coil_end_bound_N=bound)["torque_Nm"]
 
         sol = periodic_speed(self.eng.theta_rad, net_torque, self.inertia(z, s), self.eng.omega_mean_rad_s,
                              tol=self.speed_tol)
         return geo, hc, k, m_spring, sol
 
     def constraints(self, z: Design, geo, hc, k, m_spring, omega) -> np.ndarray:
-        """Every registry row at the NLP's states, feasible where ≥ 0 (the NLP's own row forms)."""
+        """Every registry row at the NLP's states, feasible where ≥ 0 (the NLP's own row forms, as optimize.nlp
+        writes them: the operating point's rows at its speed over the cycle, every element's load at both ends
+        of the speed range with the coil's bound, the design's scalars)."""
         e, hw, lim = self.env, self.env.hardware, self.env.limits
         frac = lim.limit_margin + e.backoff
-        active = cons.enabled(lim)
+        active = [c for c in cons.enabled(lim, {"hw": hw}) if c.in_nlp]   # the NLP's rows (the rest: check only)
         s = geo["s"]
         rows = [(s - self.lift_lo) * 1e3, (self.lift_hi - s) * 1e3]
         h = self.eng.theta_rad[1] - self.eng.theta_rad[0]
-        kw = self.state_kw(z, k, m_spring)
+        N = s.size
+        _, _, mass = self.spring(z)
+        kw = self.state_kw(z, k, m_spring, mass, self._plate(z, s)[1])
 
         def add(c, q):
             L = cons.limit_of(c, q, lim, frac)
-            if not (isinstance(L, float) and math.isinf(L)):
+            if np.all(np.isfinite(np.asarray(L, dtype=float))):   # no limit (inf) or none published (nan): not held
                 rows.append(np.atleast_1d(np.asarray(c.margin_rows(q, L), dtype=float)).ravel())
 
-        q_op = {**cons.state_quantities(geo, omega, **kw), "hw": hw}
+        q_op = {**cons.state_quantities(geo, omega, **kw,
+                                        coil_end_bound_N=self.coil_bound(z, hc, k, self.eng.omega_mean_rad_s)),
+                "hw": hw}
         for c in active:
             if c.where == "operating":
                 add(c, q_op)
         for w in e.range_omega_rad_s:
-            q = {**cons.state_quantities(geo, float(w), **kw), "hw": hw}
+            q = {**cons.state_quantities(geo, float(w), **kw, coil_end_bound_N=self.coil_bound(z, hc, k, w)),
+                 "hw": hw, "range_top_omega_rad_s": float(max(e.range_omega_rad_s))}
             C = hw.roller.dynamic_rating_N
-            q["roller_life_inverse_1_per_h"] = (3600.0 * h * np.sum((q["normal_N"] / C) ** 3 * q["roller_speed_rad_s"])
+            q["roller_life_inverse_1_per_h"] = (3600.0 * h * np.sum((q["contact_normal_high_N"] / C) ** 3
+                                                                   * q["roller_speed_rad_s"])
                                                 / (4.0 * math.pi**2 * self.g * 1e6))
+            Cs = hw.shaft_bearing.dynamic_rating_N
+            q["shaft_bearing_life_inverse_1_per_h"] = (3600.0 * (float(w) / self.g)
+                                                       * np.sum((hw.shaft_reaction_factor * q["shaft_load_N"] / Cs) ** 3)
+                                                       / (2.0 * math.pi * 1e6 * N))
             v = q["sliding_speed_m_s"]
             for side, length in (("a", hw.support_a_length_m), ("b", hw.support_b_length_m)):
                 R = q[f"support_{side}_N"]
@@ -213,19 +264,13 @@ class SingleShooting:
             for c in active:
                 if c.where in ("state", "operating", "cycle"):
                     add(c, q)
-        K = self.nodes // 2
-        H = K if e.max_harmonic <= 0 else min(e.max_harmonic, K)
-        amps = []
-        for n in range(1, H + 1):
-            a = hc[int(np.nonzero(self.band == n)[0][0])]
-            ib = np.nonzero(self.band == K + n)[0]
-            b = hc[int(ib[0])] if ib.size else 0.0
-            amps.append(math.sqrt(a * a + b * b + 1e-12))
+        amps, H = self.amplitudes(hc)
         d, D, Na = z.wire_diameter_m, z.mean_diameter_m, z.active_coils
         f1 = float(sp.surge_frequency(d, D, Na, self.mat.shear_modulus_Pa, self.mat.density_kg_m3))
         f_top = max(e.range_omega_rad_s) / (2 * math.pi) / self.g
         extra = cons.surge_excess(amps, k, f_top, f1, math.pi / max(lim.min_surge_ratio, 1.05))
         P = z.preload_N
+        lift_zero = float((LiftBasis(self.nodes, np.array([e.phase_rad])).synthesis(0)[:, self.band] @ hc)[0])
         qd = cons.design_quantities(
             d=d, D=D, Na=Na, L0=z.free_length_m, preload_N=P, rate_N_per_m=k, lift_min_m=float(s.min()),
             lift_max_m=float(s.max()), force_min_N=P + k * float(s.min()) - extra,
@@ -233,9 +278,9 @@ class SingleShooting:
             peened=e.peened, lim=lim, nominal_wire_m=self.variables["wire_diameter_m"].value,
             top_harmonic_Hz=H * f_top, hw=hw, outer_radius_m=z.base_radius_m + float(s.max()) - e.roller_radius_m,
             base_circle_radius_m=z.base_radius_m + float(s.min()) - e.roller_radius_m,
-            hub_radius_m=0.5 * hw.bore_diameter_m + hw.keyway_depth_m, guide_overhang_m=e.guide_overhang_m,
+            hub_radius_m=hw.hub_radius_m, guide_overhang_m=e.guide_overhang_m,
             friction_loss_J=h * float(np.sum(q_op["torque_Nm"] - q_op["conservative_torque_Nm"])),
-            lift_at_crank_zero_m=0.0, spring_mass_kg=m_spring)
+            lift_at_crank_zero_m=lift_zero, spring_mass_kg=m_spring, plate_thickness_m=z.plate_thickness_m)
         for c in active:
             if c.where == "geometry":
                 add(c, {**qd, **geo})
