@@ -180,9 +180,9 @@ class SingleShooting:
                     mass_kg=mass, base_radius_m=z.base_radius_m, spring_mass_kg=m_spring,
                     plate_thickness_m=z.plate_thickness_m, unbalance_kg_m=unbalance)
 
-    def inertia(self, z: Design, s):
-        plate, _ = self._plate(z, s)
-        return (self.eng.inertia_kg_m2 + self.env.added_inertia_kg_m2 + plate / self.g**2
+    def inertia(self, plate_inertia_kg_m2: float) -> float:
+        """Crank-side inertia [kg m²]: the engine's, the added parts', the plate's through the gears, the flywheel."""
+        return (self.eng.inertia_kg_m2 + self.env.added_inertia_kg_m2 + plate_inertia_kg_m2 / self.g**2
                 + self.variables["flywheel_inertia_kg_m2"].value)
 
     def amplitudes(self, hc):
@@ -207,21 +207,23 @@ class SingleShooting:
                                           self.env.hardware.spring_damping_ratio)
 
     def simulate(self, z: Design):
+        """The candidate's periodic speed; returns (geo, hc, k, m_spring, kw, bound, sol), what its rows need too."""
         (s, s_phi, s_phi2), hc = self.lift(z)
         k, m_spring, mass = self.spring(z)
         geo = cons.geometry_quantities(s, s_phi, s_phi2, base_radius_m=z.base_radius_m,
                                        roller_radius_m=self.env.roller_radius_m, offset_m=self.env.offset_m)
-        kw = self.state_kw(z, k, m_spring, mass, self._plate(z, s)[1])
+        plate, unbalance = self._plate(z, s)
+        kw = self.state_kw(z, k, m_spring, mass, unbalance)
         bound = self.coil_bound(z, hc, k, self.eng.omega_mean_rad_s)
 
         def net_torque(theta, omega):
             return self.eng.torque(omega) - cons.state_quantities(geo, omega, **kw, coil_end_bound_N=bound)["torque_Nm"]
 
-        sol = periodic_speed(self.eng.theta_rad, net_torque, self.inertia(z, s), self.eng.omega_mean_rad_s,
+        sol = periodic_speed(self.eng.theta_rad, net_torque, self.inertia(plate), self.eng.omega_mean_rad_s,
                              tol=self.speed_tol)
-        return geo, hc, k, m_spring, sol
+        return geo, hc, k, m_spring, kw, bound, sol
 
-    def constraints(self, z: Design, geo, hc, k, m_spring, omega) -> np.ndarray:
+    def constraints(self, z: Design, geo, hc, k, m_spring, kw, bound, omega) -> np.ndarray:
         """Every registry row at the NLP's states, feasible where ≥ 0 (the NLP's own row forms, as optimize.nlp
         writes them: the operating point's rows at its speed over the cycle, every element's load at both ends
         of the speed range with the coil's bound, the design's scalars)."""
@@ -232,17 +234,13 @@ class SingleShooting:
         rows = [(s - self.lift_lo) * 1e3, (self.lift_hi - s) * 1e3]
         h = self.eng.theta_rad[1] - self.eng.theta_rad[0]
         N = s.size
-        _, _, mass = self.spring(z)
-        kw = self.state_kw(z, k, m_spring, mass, self._plate(z, s)[1])
 
         def add(c, q):
             L = cons.limit_of(c, q, lim, frac)
             if np.all(np.isfinite(np.asarray(L, dtype=float))):   # no limit (inf) or none published (nan): not held
                 rows.append(np.atleast_1d(np.asarray(c.margin_rows(q, L), dtype=float)).ravel())
 
-        q_op = {**cons.state_quantities(geo, omega, **kw,
-                                        coil_end_bound_N=self.coil_bound(z, hc, k, self.eng.omega_mean_rad_s)),
-                "hw": hw}
+        q_op = {**cons.state_quantities(geo, omega, **kw, coil_end_bound_N=bound), "hw": hw}
         for c in active:
             if c.where == "operating":
                 add(c, q_op)
@@ -294,13 +292,13 @@ class SingleShooting:
         if hit is not None:
             return hit
         z = self.decode(x)
-        geo, hc, k, m_spring, sol = self.simulate(z)
+        geo, hc, k, m_spring, kw, bound, sol = self.simulate(z)
         self.simulations += 1
         omega = sol.omega_rad_s
         var = float(np.mean((omega - self.eng.omega_mean_rad_s) ** 2))
         if sol.stalled:
             omega = np.full_like(omega, self.eng.omega_mean_rad_s)
-        rows = self.constraints(z, geo, hc, k, m_spring, omega)
+        rows = self.constraints(z, geo, hc, k, m_spring, kw, bound, omega)
         if len(self.cache) > 4096:
             self.cache.clear()
         self.cache[key] = (var, rows)
