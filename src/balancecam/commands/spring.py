@@ -253,7 +253,7 @@ def _range(args, geometry) -> tuple[dict, str]:
     return {"min_deflection_m": y1, "max_deflection_m": y2}, way
 
 
-def _limits(args_stress_factor: str, fatigue: str, *, warn: bool, forcing_hz) -> ConstraintsConfig:
+def _limits(stress_factor: str, fatigue: str, *, warn: bool, forcing_hz) -> ConstraintsConfig:
     """The calculator's limits for the registry's spring rows: what FAILs (``warn=False``) or WARNs.
 
     FAIL: yield at the largest force, fatigue and buckling at a safety of 1, no deflection past solid
@@ -264,7 +264,7 @@ def _limits(args_stress_factor: str, fatigue: str, *, warn: bool, forcing_hz) ->
     """
     lo, hi = spring.INDEX_RANGE if warn else (1.0, math.inf)
     return dataclasses.replace(
-        ConstraintsConfig(), stress_correction=args_stress_factor, fatigue_criterion=fatigue,
+        ConstraintsConfig(), stress_correction=stress_factor, fatigue_criterion=fatigue,
         static_safety_factor=spring.SOLID_SAFETY if warn else 1.0, fatigue_safety_factor=1.0,
         buckling_safety_factor=1.0, clash_allowance=spring.CLASH_ALLOWANCE if warn else 0.0,
         en13906_coil_gaps=True, min_spring_index=lo, max_spring_index=hi,
@@ -276,7 +276,9 @@ def spring_quantities(report: dict, geometry: spring.SpringGeometry, lim: Constr
     """The registry's spring quantities (:func:`balancecam.constraints.design_quantities`) of a working range.
 
     The working range F1 -> F2 is the mechanism's preload (F1) and lift (the deflection s2 − s1); the
-    highest forcing frequency takes the place of the lift's top harmonic at top speed.
+    highest forcing frequency takes the place of the lift's top harmonic at top speed. Of ``lim`` the
+    quantities read only the stress correction and the fatigue criterion, which the FAIL and the WARN
+    limits of :func:`_limits` share.
     """
     y1, y2 = report["min_deflection_m"], report["max_deflection_m"]
     return cons.design_quantities(
@@ -330,11 +332,9 @@ def checks(report: dict, geometry: spring.SpringGeometry, *, loading: str, forci
         (the NLP bounds the coils as a design variable).
         FAIL: the spring cannot do the job; WARN: outside Shigley's recommended ranges.
     """
-    recs = {}
-    for warn in (False, True):
-        lim = _limits(stress_factor, fatigue, warn=warn, forcing_hz=forcing_hz)
-        q = spring_quantities(report, geometry, lim, peened=peened, loading=loading, forcing_hz=forcing_hz)
-        recs[warn] = cons.spring_records(q, lim)
+    lims = {warn: _limits(stress_factor, fatigue, warn=warn, forcing_hz=forcing_hz) for warn in (False, True)}
+    q = spring_quantities(report, geometry, lims[False], peened=peened, loading=loading, forcing_hz=forcing_hz)
+    recs = {warn: cons.spring_records(q, lim) for warn, lim in lims.items()}
     out = []
     for name, rows, warn, text in CHECKS:
         rows = (rows,) if isinstance(rows, str) else rows
