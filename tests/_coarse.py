@@ -28,15 +28,6 @@ def coarse_optimal_text(settings=COARSE) -> str:
     return text
 
 
-def named_start(outcome) -> dict:
-    """A solved outcome's named values as ``init`` (its primal–dual start left out: another NLP's structure)."""
-    from balancecam.optimize.solve import neighbour_start
-
-    init = neighbour_start(outcome)
-    init.pop("nlp_start")
-    return init
-
-
 def coarse_problem(settings=COARSE, name="coarse_optimal", **design):
     """The coarse problem; ``section__name=value`` keyword arguments edit ``[design.<section>]``.
 

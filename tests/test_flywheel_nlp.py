@@ -5,9 +5,9 @@ import math
 
 import pytest
 
-from _coarse import VERY_COARSE, coarse_problem, named_start  # noqa: E402  (tests/_coarse.py)
+from _coarse import VERY_COARSE, coarse_problem  # noqa: E402  (tests/_coarse.py)
 from balancecam.optimize import nlp
-from balancecam.optimize.solve import nlp_inputs, solve_problem
+from balancecam.optimize.solve import neighbour_start, nlp_inputs, solve_problem
 from balancecam.pipeline import solve_and_record
 
 
@@ -66,7 +66,7 @@ def test_added_mass_design_is_no_heavier_than_the_smoothest_mechanism_and_the_ve
     p = p.replace(design=dataclasses.replace(p.design, solver=dataclasses.replace(p.design.solver,
                                                                                   constraint_backoff=0.01)))
     p = _with_targets(_with_flywheel(p, 0.0, fixed=False), objective="added_mass", max_velocity_std_rad_s=target)
-    out, rec = solve_and_record(p, progress=False, init=named_start(coarse_design.outcome))
+    out, rec = solve_and_record(p, progress=False, init=neighbour_start(coarse_design.outcome, primal_dual=False))
     assert out.status == "optimal"
     assert rec["all_constraints_satisfied"]
     assert rec["metrics"]["residual_velocity_std_rad_s"] <= target

@@ -14,9 +14,9 @@ import tomllib
 import numpy as np
 import pytest
 
-from _coarse import COARSE, PROBLEMS, VERY_COARSE, coarse_optimal_text, coarse_problem, named_start
+from _coarse import COARSE, PROBLEMS, VERY_COARSE, coarse_optimal_text, coarse_problem
 
-from balancecam.optimize.solve import solve_problem
+from balancecam.optimize.solve import neighbour_start, solve_problem
 from balancecam.problem import problem_from_dict
 
 
@@ -64,7 +64,7 @@ def offset_solved(coarse_design):
     assert text.count("max_pressure_angle_deg = 30.0") == 1
     text = text.replace("max_pressure_angle_deg = 30.0", f"max_pressure_angle_deg = {PRESSURE_LIMIT_DEG}")
     problem = problem_from_dict(tomllib.loads(text), name="coarse_offset", path=PROBLEMS / "gx120_optimal.toml")
-    out = solve_problem(problem, progress=False, init=named_start(coarse_design.outcome))
+    out = solve_problem(problem, progress=False, init=neighbour_start(coarse_design.outcome, primal_dual=False))
     assert out.status == "optimal", out.nlp.solver_status
     return problem, out
 
