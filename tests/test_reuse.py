@@ -145,7 +145,7 @@ def test_a_backoff_as_parameter_is_the_backoff_as_number():
     assert nlp.structure_key(eng, env_b, var, st) != nlp.structure_key(eng, env, var, st)
     as_number, as_parameter = nlp.build(eng, env_b, var, st), nlp.build(eng, env, var, st, backoffs=names)
     assert as_parameter.backoffs == names
-    pval = np.array([sum(b.fraction for b in backed if b.constraint == n) for n in names])
+    pval = np.array([b.fraction for b in backed])   # one back-off per name, in the order of names
     rng = np.random.default_rng(7)
 
     def functions(built, pv):
