@@ -16,6 +16,8 @@ import pytest
 
 from balancecam.api import next_size_study
 from balancecam.elements.plate import STOCK_THICKNESSES_M, next_stock_thickness
+from balancecam.optimize import nlp
+from balancecam.optimize import solve as solve_mod
 from balancecam.optimize.nextsize import bound_key, next_sizes
 from balancecam.report import capping_line
 from _coarse import coarse_problem  # noqa: E402  (tests/_coarse.py)
@@ -59,7 +61,10 @@ def test_next_sizes_names_the_key_and_the_part_one_size_up():
 def test_the_next_plate_is_a_relaxation_and_the_line_says_what_it_gave(coarse_design):
     design = dataclasses.replace(coarse_design, record=copy.deepcopy(coarse_design.record))
     assert design.record["variables_at_bounds"]["plate_thickness_m"]["key"] == "mechanism.cam.thickness_options_m"
+    solve_mod.prepare(design.problem)        # the design's prepared NLP, as its own solve left it in the cache
+    misses = nlp.SOLVERS.misses
     rows = next_size_study(design)
+    assert nlp.SOLVERS.misses == misses      # the wider stock list only moves a bound: no new NLP is built
     plate = next(r for r in rows if r["variable"] == "plate_thickness_m")
     assert plate["status"] == "optimal" and plate["to_m"] == pytest.approx(0.015, rel=1e-12)
     # a relaxation started from the design: no worse than the design beyond IPOPT's relative tolerance (1e-8)

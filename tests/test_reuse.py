@@ -45,6 +45,34 @@ def test_structure_key_ignores_bounds_starts_and_parameter_values_only():
     assert nlp.structure_key(eng, budget(1.0), var, st) != nlp.structure_key(eng, budget(2.0), var, st)
 
 
+def test_the_plate_stock_list_bounds_a_variable_and_builds_the_same_nlp():
+    # The next-size study widens mechanism.cam.thickness_options_m (12 -> 15 mm): that moves the plate
+    # thickness variable's upper bound and nothing the rows read, so the key is the same and the study
+    # re-solves on the design's prepared NLP. Second way, not through structure_key: the two builds'
+    # objective and rows, evaluated at one point inside both boxes, are the same numbers bit for bit,
+    # and only the plate's upper bound differs.
+    from balancecam.optimize.nextsize import NextSize
+    p = coarse_problem()
+    wide = NextSize("plate_thickness_m", "mechanism.cam.thickness_options_m", 0.012, 0.015, "stock").apply(p)
+    assert max(wide.mechanism.cam.thickness_options_m) > max(p.mechanism.cam.thickness_options_m)
+    built = []
+    for q in (p, wide):
+        eng, env, var, st = _inputs(q)
+        built.append((nlp.structure_key(eng, env, var, st), nlp.build(eng, env, var, st), var))
+    assert built[0][0] == built[1][0]
+    (_, a, var_a), (_, b, var_b) = built
+    assert var_b["plate_thickness_m"].upper == pytest.approx(0.015, rel=1e-12)
+    assert {k: v for k, v in var_a.items() if k != "plate_thickness_m"} == \
+        {k: v for k, v in var_b.items() if k != "plate_thickness_m"}
+    xa, ga, lbx, ubx, x0, *_ = a.builder.vectors()
+    xb, gb, lbx_b, ubx_b, x0_b, *_ = b.builder.vectors()
+    assert np.array_equal(x0, x0_b) and np.array_equal(lbx, lbx_b) and np.sum(ubx != ubx_b) == 1
+    point = np.clip(x0 * (1 + 1e-3 * np.sin(np.arange(x0.size))), lbx, ubx)
+    fa = ca.Function("a", [xa, a.p], [a.objective, ga])(point, [])
+    fb = ca.Function("b", [xb, b.p], [b.objective, gb])(point, [])
+    assert all(np.array_equal(np.asarray(u), np.asarray(v)) for u, v in zip(fa, fb))
+
+
 @pytest.fixture(scope="module")
 def continuous(coarse_design):
     """The coarse problem's continuous solve (the session's, tests/conftest.py)."""

@@ -1177,7 +1177,9 @@ def structure_key(scenarios, env: Envelope, variables: dict, settings: NLPSettin
     The variables' bounds, fixedness and start values, the values of the
     ``parameters`` (limit keys built as NLP parameters) and the back-offs of
     the ``backoffs`` constraints only set ``lbx``, ``ubx``, ``x0`` and ``p``;
-    everything else — the engines, the envelope and its limits, the
+    the plate's stock list (``hardware.thickness_options_m``) only bounds the
+    thickness variable, so the next-size study's wider list re-solves the same
+    NLP; everything else — the engines, the envelope and its limits, the
     settings, the objective, each variable's scale reference and the
     strength band its nominal wire diameter picks — is in the key, so two
     builds with one key are the same expressions.
@@ -1193,7 +1195,9 @@ def structure_key(scenarios, env: Envelope, variables: dict, settings: NLPSettin
     settings = dataclasses.replace(settings, progress=False)  # printing is a call option
     if settings.goal is not None:  # a target's value is a row bound only
         settings = dataclasses.replace(settings, goal=settings.goal.structure())
-    blob = pickle.dumps((list(scenarios), dataclasses.replace(env, limits=limits), shape, band, settings,
+    # the plate's stock list only bounds its thickness variable (next size widens it)
+    hardware = dataclasses.replace(env.hardware, thickness_options_m=())
+    blob = pickle.dumps((list(scenarios), dataclasses.replace(env, limits=limits, hardware=hardware), shape, band, settings,
                          objective, tuple(parameters), tuple(backoffs)), protocol=4)
     return hashlib.sha1(blob).hexdigest()
 
