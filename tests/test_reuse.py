@@ -103,29 +103,73 @@ def test_warm_prepared_candidate_equals_a_fresh_cold_solve(continuous, monkeypat
                                cold.evaluation.metrics["residual_velocity_std_rad_s"], rtol=1e-5)
 
 
+def _nlp_functions(built, pv, rng):
+    """Rows, their Jacobian and the Lagrangian's Hessian along a direction, at a point near the start (random ``rng``)."""
+    x, g, lbx, ubx, x0, *_ = built.builder.vectors()
+    lam, v = rng.standard_normal(g.shape[0]), rng.standard_normal(x.shape[0])
+    lag = built.objective + ca.dot(ca.DM(lam), g)
+    f = ca.Function("f", [x, built.p], [built.objective, g, ca.jacobian(g, x),
+                                        ca.jtimes(ca.gradient(lag, x), x, ca.DM(v))])
+    x_at = np.clip(x0 + 0.01 * np.abs(x0) * rng.standard_normal(x0.shape), lbx, ubx)
+    return f(x_at, pv)
+
+
+def _same_functions(a_built, a_p, b_built, b_p, seed=7):
+    """Assert two builds are one NLP: the same functions at the same random point, to a few ulp.
+
+    The tolerance: CasADi folds a constant times (a constant times x) into (their product) times x, a
+    reassociation a symbol's product does not get (the spring-index row L·d, 1 ulp on the coarse problem);
+    anything wrong in a tightening would differ by the tightening itself, 1e-2 of the limit.
+    """
+    rng = np.random.default_rng(seed)
+    state = rng.bit_generator.state
+    a = _nlp_functions(a_built, a_p, rng)
+    rng.bit_generator.state = state
+    b = _nlp_functions(b_built, b_p, rng)
+    for u, w in zip(a, b):
+        # compared as nonzeros of one sparsity (the Jacobian is 8483 x 2541; dense, it took 25 s)
+        assert u.sparsity() == w.sparsity()
+        u, w = np.array(u.nonzeros()), np.array(w.nonzeros())
+        np.testing.assert_allclose(w, u, rtol=1e-14, atol=1e-14 * np.max(np.abs(u)))
+    return a, b
+
+
 def test_budget_as_parameter_equals_budget_as_number(continuous, monkeypatch):
-    # the Pareto ε budget as an NLP parameter (tightened by the numeric rule before it is handed
-    # over) gives the design of the NLP with the number written into its row. Both start from the
-    # continuous optimum's named values (neither NLP has its structure, so its primal-dual start is
-    # not used): one start, two NLPs
+    # The Pareto ε budget as an NLP parameter, given the value PreparedNLP.solve hands it, is the NLP with
+    # the number written into its row: the same objective, rows, Jacobian and Hessian at one point, so
+    # IPOPT takes the same path through both. The value is the numeric rule's closed form, not read from
+    # the code: the budget row is a "max" row of 1 J scale, tightened by fraction × max(ε, 1 J),
+    # fraction = limit_margin + back-off (constraints.tighten).
     eps = 0.5 * continuous.evaluation.metrics["friction_loss_J_per_cycle"]
     p = coarse_problem()
-    start = neighbour_start(continuous, primal_dual=False)
-    as_parameter = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps}, init=start)
-    monkeypatch.setattr(solve_mod, "PARAMETER_KEYS", {})
-    as_number = solve_problem(p, progress=False, overrides={"max_friction_loss_J": eps}, init=start)
-    assert as_parameter.status == as_number.status == "optimal"
-    np.testing.assert_allclose(as_parameter.nlp.objective, as_number.nlp.objective, rtol=1e-6)
-    f_par = as_parameter.nlp.out["friction_loss_J_per_cycle"]
-    np.testing.assert_allclose(f_par, as_number.nlp.out["friction_loss_J_per_cycle"], rtol=1e-6)
-    # the budget binds at ε less margin and back-off (2 % of 1 J, the row's scale)
     fraction = p.design.constraints.limit_margin + p.design.solver.constraint_backoff
-    np.testing.assert_allclose(f_par, eps - fraction * max(eps, 1.0), rtol=1e-6)
+    tightened = eps - fraction * max(eps, 1.0)
+    assert nlp._tightened("max_friction_loss_J", eps, fraction) == pytest.approx(tightened, rel=1e-15)
+    par = solve_mod.nlp_inputs(p, {"max_friction_loss_J": eps})
+    assert par.parameters == {"max_friction_loss_J": eps} and math.isinf(par.env_nlp.limits.max_friction_loss_J)
+    monkeypatch.setattr(solve_mod, "PARAMETER_KEYS", {})
+    num = solve_mod.nlp_inputs(p, {"max_friction_loss_J": eps})
+    assert not num.parameters and num.env_nlp.limits.max_friction_loss_J == eps
+    objective = p.design.robust.objective
+    as_parameter = nlp.build(par.scenarios, par.env_nlp, par.variables, par.settings, objective=objective,
+                             parameters=("max_friction_loss_J",))
+    as_number = nlp.build(num.scenarios, num.env_nlp, num.variables, num.settings, objective=objective)
+    assert as_parameter.parameters == ("max_friction_loss_J",)
+    _same_functions(as_number, np.zeros(0), as_parameter, np.array([tightened]))
+    # and the parameter does move the rows: at the untightened ε some row differs
+    rng = np.random.default_rng(7)
+    off = _nlp_functions(as_parameter, np.array([eps]), rng)
+    rng = np.random.default_rng(7)
+    on = _nlp_functions(as_parameter, np.array([tightened]), rng)
+    assert not np.array_equal(np.array(off[1]), np.array(on[1]))
 
 
 def test_unconstrained_anchor_is_the_unbudgeted_design(continuous):
-    # an infinite budget (the sweep's anchor) is a parameter far beyond any design: the continuous optimum
-    anchor = solve_problem(coarse_problem(), progress=False, overrides={"max_friction_loss_J": math.inf})
+    # an infinite budget (the sweep's anchor) is a parameter far beyond any design: the continuous optimum.
+    # Started from the optimum's named values (a start the budgeted NLP cannot take primal-dual: another
+    # structure): were the parameter a binding budget, IPOPT would move off it
+    anchor = solve_problem(coarse_problem(), progress=False, overrides={"max_friction_loss_J": math.inf},
+                           init=neighbour_start(continuous, primal_dual=False))
     assert anchor.status == "optimal"
     np.testing.assert_allclose(anchor.nlp.objective, continuous.nlp.objective, rtol=1e-6)
     assert "max_friction_loss_J" not in anchor.evaluation.constraints  # the check holds no budget row
@@ -174,29 +218,10 @@ def test_a_backoff_as_parameter_is_the_backoff_as_number():
     as_number, as_parameter = nlp.build(eng, env_b, var, st), nlp.build(eng, env, var, st, backoffs=names)
     assert as_parameter.backoffs == names
     pval = np.array([b.fraction for b in backed])   # one back-off per name, in the order of names
-    rng = np.random.default_rng(7)
-
-    def functions(built, pv):
-        x, g, lbx, ubx, x0, *_ = built.builder.vectors()
-        lam, v = rng.standard_normal(g.shape[0]), rng.standard_normal(x.shape[0])
-        lag = built.objective + ca.dot(ca.DM(lam), g)
-        f = ca.Function("f", [x, built.p], [g, ca.jacobian(g, x), ca.jtimes(ca.gradient(lag, x), x, ca.DM(v))])
-        x_at = np.clip(x0 + 0.01 * np.abs(x0) * rng.standard_normal(x0.shape), lbx, ubx)
-        return f(x_at, pv)
-
-    state = rng.bit_generator.state
-    num = functions(as_number, np.zeros(0))
-    rng.bit_generator.state = state
-    par = functions(as_parameter, pval)
-    for a, b in zip(num, par):
-        # compared as nonzeros of one sparsity (the Jacobian is 8483 x 2541; dense, it took 25 s)
-        assert a.sparsity() == b.sparsity()
-        a, b = np.array(a.nonzeros()), np.array(b.nonzeros())
-        np.testing.assert_allclose(b, a, rtol=1e-14, atol=1e-14 * np.max(np.abs(a)))
+    _, par = _same_functions(as_number, np.zeros(0), as_parameter, pval)
     # and the parameters do move the rows: with zero back-offs some rows differ
-    rng.bit_generator.state = state
-    unbacked = functions(as_parameter, np.zeros(len(names)))
-    assert not np.array_equal(np.array(unbacked[0]), np.array(par[0]))
+    unbacked = _nlp_functions(as_parameter, np.zeros(len(names)), np.random.default_rng(7))
+    assert not np.array_equal(np.array(unbacked[1]), np.array(par[1]))
 
 
 def test_reliability_resolve_reuses_the_prepared_nlp(continuous):
