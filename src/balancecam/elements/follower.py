@@ -234,96 +234,97 @@ def follower_mass_breakdown(*, rod_diameter_m, rod_length_m, roller, seat_outer_
            for part, key in (("rod", rod_material), ("seat", seat_material), ("fork", fork_material),
                              ("pin", pin_material))}
     assumed: list[str] = []
-    mass, basis, z, inertia_c = {}, {}, {}, {}
-
-    # fork (clevis)
-    if fork_block_m is not None:
-        if len(fork_block_m) != 3:
-            raise UserError(f"follower fork_block_m must be (width, depth, height) in m, got {fork_block_m!r}")
-        w, dep, h = (_positive("fork_block_m", v) for v in fork_block_m)
-        mass["fork"] = block_mass(w, dep, h, rho["fork"])
-        basis["fork"] = f"solid block {w * 1e3:g} x {dep * 1e3:g} x {h * 1e3:g} mm of {fork_material}"
-        assumed.append("fork as a solid block (upper bound: a clevis has a slot for the roller)")
-        z["fork"] = 0.5 * h
-        inertia_c["fork"] = mass["fork"] * (dep * dep + h * h) / 12.0
-    else:
-        mass["fork"] = _positive("fork_mass_kg", fork_mass_kg)
-        basis["fork"] = "declared mass"
-        w, h = None, 0.0
-        z["fork"] = 0.0
-        inertia_c["fork"] = 0.0
-        assumed.append("declared fork mass placed at the roller axis (its shape is unknown: no own moment)")
-
-    # roller
-    ro, ri = 0.5 * r.outer_diameter_m, 0.5 * r.bore_m
-    if r.mass_kg is not None:
-        mass["roller"] = r.mass_kg
-        basis["roller"] = f"catalogue mass of {r.designation} ({r.maker or 'maker'} row)"
-    else:
-        mass["roller"] = roller_fill_factor * annulus_mass(r.outer_diameter_m, r.bore_m, r.width_m, 7850.0)
-        basis["roller"] = (f"steel ring {r.outer_diameter_m * 1e3:g} x {r.bore_m * 1e3:g} x {r.width_m * 1e3:g} mm "
-                           f"x fill factor {roller_fill_factor:g} (no catalogue mass)")
-        assumed.append(f"{r.designation}: no catalogue mass; steel ring x {roller_fill_factor:g}")
-    z["roller"] = 0.0
-    inertia_c["roller"] = 0.5 * mass["roller"] * (ro * ro + ri * ri)
-
-    # pin
-    if r.mount == "stud":
-        mass["pin"] = 0.0
-        basis["pin"] = "none: the stud of the stud-type roller is the pin (in the catalogue mass)"
-        assumed.append("stud-type roller: no separate pin")
-        inertia_c["pin"] = 0.0
-    else:
-        if pin_diameter_m is None:
-            pin_diameter_m = r.bore_m
-            assumed.append(f"pin diameter = roller bore {r.bore_m * 1e3:g} mm")
-        if pin_length_m is None:
-            pin_length_m = w if w is not None else 3.0 * r.width_m
-            assumed.append(f"pin length {pin_length_m * 1e3:g} mm ("
-                           + ("the fork block's width)" if w is not None else "three roller widths)"))
-        d_pin, l_pin = _positive("pin_diameter_m", pin_diameter_m), _positive("pin_length_m", pin_length_m)
-        mass["pin"] = cylinder_mass(d_pin, l_pin, rho["pin"])
-        basis["pin"] = f"solid cylinder {d_pin * 1e3:g} x {l_pin * 1e3:g} mm of {pin_material}"
-        inertia_c["pin"] = 0.5 * mass["pin"] * (0.5 * d_pin) ** 2
-    z["pin"] = 0.0
-
-    # rod and seat
-    mass["rod"] = cylinder_mass(d_rod, l_rod, rho["rod"])
-    basis["rod"] = f"solid cylinder {d_rod * 1e3:g} x {l_rod * 1e3:g} mm of {rod_material}"
-    z["rod"] = h + 0.5 * l_rod
-    inertia_c["rod"] = mass["rod"] * (3.0 * (0.5 * d_rod) ** 2 + l_rod * l_rod) / 12.0
-    mass["seat"] = annulus_mass(seat_od, seat_id, seat_t, rho["seat"])
-    basis["seat"] = f"annulus {seat_od * 1e3:g} / {seat_id * 1e3:g} x {seat_t * 1e3:g} mm of {seat_material}"
-    z["seat"] = h + l_rod - 0.5 * seat_t
-    inertia_c["seat"] = mass["seat"] * (3.0 * ((0.5 * seat_od) ** 2 + (0.5 * seat_id) ** 2) + seat_t ** 2) / 12.0
+    fork, w, h = _fork_part(fork_mass_kg, fork_block_m, fork_material, rho["fork"], assumed)
+    roller_part = _roller_part(r, roller_fill_factor, assumed)
+    pin = _pin_part(r, pin_diameter_m, pin_length_m, pin_material, rho["pin"], w, assumed)
+    rod_m = cylinder_mass(d_rod, l_rod, rho["rod"])
+    rod = _Part(rod_m, f"solid cylinder {d_rod * 1e3:g} x {l_rod * 1e3:g} mm of {rod_material}", h + 0.5 * l_rod,
+                rod_m * (3.0 * (0.5 * d_rod) ** 2 + l_rod * l_rod) / 12.0)
+    seat_m = annulus_mass(seat_od, seat_id, seat_t, rho["seat"])
+    seat = _Part(seat_m, f"annulus {seat_od * 1e3:g} / {seat_id * 1e3:g} x {seat_t * 1e3:g} mm of {seat_material}",
+                 h + l_rod - 0.5 * seat_t,
+                 seat_m * (3.0 * ((0.5 * seat_od) ** 2 + (0.5 * seat_id) ** 2) + seat_t ** 2) / 12.0)
     assumed.append("seat at the rod's far end, rod starting at the fork's top")
-
-    # moving end coil of the spring
-    if spring_wire_diameter_m is None or spring_mean_diameter_m is None:
-        mass["end_coil"] = 0.0
-        basis["end_coil"] = "not included (no spring geometry given)"
-        assumed.append("spring end coil left out")
-        z["end_coil"], inertia_c["end_coil"] = z["seat"], 0.0
-    else:
-        d_w = _positive("spring_wire_diameter_m", spring_wire_diameter_m)
-        d_m = _positive("spring_mean_diameter_m", spring_mean_diameter_m)
-        coils = float(moving_end_coils)
-        if not (math.isfinite(coils) and coils >= 0.0):
-            raise UserError(f"follower moving_end_coils must be >= 0, got {moving_end_coils!r}")
-        density = sp.get_material(spring_material).density_kg_m3
-        mass["end_coil"] = float(sp.wire_mass(d_w, d_m, coils, density))
-        basis["end_coil"] = (f"{coils:g} inactive coil(s) of {d_w * 1e3:g} mm {spring_material} wire on "
-                             f"D {d_m * 1e3:g} mm (Shigley Eq. 10-26)")
-        z["end_coil"] = h + l_rod + 0.5 * d_w
-        inertia_c["end_coil"] = 0.5 * mass["end_coil"] * (0.5 * d_m) ** 2
-
-    parts = ("rod", "seat", "fork", "pin", "roller", "end_coil")
+    parts = {"rod": rod, "seat": seat, "fork": fork, "pin": pin, "roller": roller_part}
+    parts["end_coil"] = _end_coil_part(spring_wire_diameter_m, spring_mean_diameter_m, spring_material,
+                                       moving_end_coils, h + l_rod, seat.z, assumed)
     return {
-        "mass_kg": {p: mass[p] for p in parts},
-        "total_mass_kg": sum(mass[p] for p in parts),
-        "centroid_m": {p: z[p] for p in parts},
-        "inertia_about_roller_axis_kg_m2": sum(inertia_c[p] + mass[p] * z[p] ** 2 for p in parts),
-        "roller_spin_inertia_kg_m2": inertia_c["roller"],
-        "basis": {p: basis[p] for p in parts},
+        "mass_kg": {p: q.mass for p, q in parts.items()},
+        "total_mass_kg": sum(q.mass for q in parts.values()),
+        "centroid_m": {p: q.z for p, q in parts.items()},
+        "inertia_about_roller_axis_kg_m2": sum(q.inertia_c + q.mass * q.z ** 2 for q in parts.values()),
+        "roller_spin_inertia_kg_m2": parts["roller"].inertia_c,
+        "basis": {p: q.basis for p, q in parts.items()},
         "assumed": assumed,
     }
+
+
+@dataclasses.dataclass(frozen=True)
+class _Part:
+    """One part of the follower: mass [kg], how it was obtained, centroid z from the roller axis [m] and
+    centroidal moment about an axis parallel to the pin [kg m²]."""
+
+    mass: float
+    basis: str
+    z: float
+    inertia_c: float
+
+
+def _fork_part(fork_mass_kg, fork_block_m, fork_material, density, assumed):
+    """The fork (clevis), declared or a solid block; also its block width (None if declared) and height [m]."""
+    if fork_block_m is None:
+        assumed.append("declared fork mass placed at the roller axis (its shape is unknown: no own moment)")
+        return _Part(_positive("fork_mass_kg", fork_mass_kg), "declared mass", 0.0, 0.0), None, 0.0
+    if len(fork_block_m) != 3:
+        raise UserError(f"follower fork_block_m must be (width, depth, height) in m, got {fork_block_m!r}")
+    w, dep, h = (_positive("fork_block_m", v) for v in fork_block_m)
+    m = block_mass(w, dep, h, density)
+    assumed.append("fork as a solid block (upper bound: a clevis has a slot for the roller)")
+    return (_Part(m, f"solid block {w * 1e3:g} x {dep * 1e3:g} x {h * 1e3:g} mm of {fork_material}", 0.5 * h,
+                  m * (dep * dep + h * h) / 12.0), w, h)
+
+
+def _roller_part(r, roller_fill_factor, assumed):
+    """The roller at the pin's axis: its catalogue mass, else a steel ring times the fill factor."""
+    ro, ri = 0.5 * r.outer_diameter_m, 0.5 * r.bore_m
+    if r.mass_kg is not None:
+        m, basis = r.mass_kg, f"catalogue mass of {r.designation} ({r.maker or 'maker'} row)"
+    else:
+        m = roller_fill_factor * annulus_mass(r.outer_diameter_m, r.bore_m, r.width_m, 7850.0)
+        basis = (f"steel ring {r.outer_diameter_m * 1e3:g} x {r.bore_m * 1e3:g} x {r.width_m * 1e3:g} mm "
+                 f"x fill factor {roller_fill_factor:g} (no catalogue mass)")
+        assumed.append(f"{r.designation}: no catalogue mass; steel ring x {roller_fill_factor:g}")
+    return _Part(m, basis, 0.0, 0.5 * m * (ro * ro + ri * ri))
+
+
+def _pin_part(r, pin_diameter_m, pin_length_m, pin_material, density, block_width_m, assumed):
+    """The roller pin, a solid cylinder (none for a stud-type roller), its defaults said in ``assumed``."""
+    if r.mount == "stud":
+        assumed.append("stud-type roller: no separate pin")
+        return _Part(0.0, "none: the stud of the stud-type roller is the pin (in the catalogue mass)", 0.0, 0.0)
+    if pin_diameter_m is None:
+        pin_diameter_m = r.bore_m
+        assumed.append(f"pin diameter = roller bore {r.bore_m * 1e3:g} mm")
+    if pin_length_m is None:
+        pin_length_m = block_width_m if block_width_m is not None else 3.0 * r.width_m
+        assumed.append(f"pin length {pin_length_m * 1e3:g} mm ("
+                       + ("the fork block's width)" if block_width_m is not None else "three roller widths)"))
+    d_pin, l_pin = _positive("pin_diameter_m", pin_diameter_m), _positive("pin_length_m", pin_length_m)
+    m = cylinder_mass(d_pin, l_pin, density)
+    return _Part(m, f"solid cylinder {d_pin * 1e3:g} x {l_pin * 1e3:g} mm of {pin_material}", 0.0,
+                 0.5 * m * (0.5 * d_pin) ** 2)
+
+
+def _end_coil_part(wire_d, mean_d, material, moving_end_coils, seat_face_z, seat_z, assumed):
+    """The spring's inactive coils riding on the seat (face at ``seat_face_z``), or none without a spring."""
+    if wire_d is None or mean_d is None:
+        assumed.append("spring end coil left out")
+        return _Part(0.0, "not included (no spring geometry given)", seat_z, 0.0)
+    d_w = _positive("spring_wire_diameter_m", wire_d)
+    d_m = _positive("spring_mean_diameter_m", mean_d)
+    coils = float(moving_end_coils)
+    if not (math.isfinite(coils) and coils >= 0.0):
+        raise UserError(f"follower moving_end_coils must be >= 0, got {moving_end_coils!r}")
+    m = float(sp.wire_mass(d_w, d_m, coils, sp.get_material(material).density_kg_m3))
+    return _Part(m, f"{coils:g} inactive coil(s) of {d_w * 1e3:g} mm {material} wire on "
+                    f"D {d_m * 1e3:g} mm (Shigley Eq. 10-26)", seat_face_z + 0.5 * d_w, 0.5 * m * (0.5 * d_m) ** 2)
