@@ -176,6 +176,37 @@ def engine_tables(*, bore_m, stroke_m, compression_ratio, speed_rpm, power_W, cy
             ("exhaust_flow_deg", 5.0, "[default]"),
         ]),
     ]
+    combustion, vaporisation = _combustion_tables(diesel, speed_rpm)
+    tables += [
+        ("engine.combustion", combustion),
+        ("engine.heat_transfer", [
+            ("enabled", True, "[default]"),
+            ("annand_a", 0.49, "[default: thesis §3.2.5]"),
+            ("wall_temperature_K", 350.0, "[default: thesis §3.2.5]"),
+            ("radiation", True, "[default]"),
+        ]),
+        ("engine.vaporisation", vaporisation),
+        ("engine.valves", _valve_table(cycle)),
+        ("engine.dipper", [
+            ("enabled", False, "[default: off; the friction correlation holds all the losses (enable with your "
+             "dipper's dimensions, and C_d near 1.2 for a flat plate)]"),
+        ]),
+        ("engine.friction", [
+            ("enabled", True, "[default]"),
+            ("model", "fmep", "[default: a friction correlation, not the GX120's calibrated coefficients]"),
+            ("fmep_constant_Pa", losses.HEYWOOD_SI_FMEP_PA[0], "[default: Heywood 1988 §13.6, SI engines at WOT]"),
+            ("fmep_per_krpm_Pa", losses.HEYWOOD_SI_FMEP_PA[1], "[default: Heywood 1988 §13.6]"),
+            ("fmep_per_krpm2_Pa", losses.HEYWOOD_SI_FMEP_PA[2], "[default: Heywood 1988 §13.6]"
+             + ("; diesels run somewhat higher friction: fit it to a motoring test" if diesel else "")),
+        ]),
+        ("engine.cylinders", [("count", 1, spec)]),
+    ]
+    return tables
+
+
+def _combustion_tables(diesel: bool, speed_rpm: float) -> tuple[list, list]:
+    """The ``[engine.combustion]`` and ``[engine.vaporisation]`` keys of a compression- or spark-ignition engine."""
+    spec = "[spec]"
     if diesel:
         delay_deg = DIESEL_IGNITION_DELAY_S * 6.0 * speed_rpm
         afr = DIESEL_STOICHIOMETRIC_AFR / 0.5
@@ -220,38 +251,20 @@ def engine_tables(*, bore_m, stroke_m, compression_ratio, speed_rpm, power_W, cy
         ]
         vaporisation = [("enabled", True, "[default: thesis Eq. 100-101]"),
                         ("latent_heat_J_kg", 350.0e3, "[default: gasoline]")]
-    tables += [
-        ("engine.combustion", combustion),
-        ("engine.heat_transfer", [
-            ("enabled", True, "[default]"),
-            ("annand_a", 0.49, "[default: thesis §3.2.5]"),
-            ("wall_temperature_K", 350.0, "[default: thesis §3.2.5]"),
-            ("radiation", True, "[default]"),
-        ]),
-        ("engine.vaporisation", vaporisation),
-        ("engine.valves", [("enabled", False, "[default: a ported two-stroke has no valve train]")]
-         if cycle == "two-stroke" else [
-            ("enabled", True, "[default]"),
-            ("lift_law", "cycloidal", "[default]"),
-            ("intake_cam_lift_m", 0.006, "[default: GX120-size; measure yours]"),
-            ("exhaust_cam_lift_m", 0.006, "[default]"),
-            ("intake_rocker_ratio", 1.0, "[default]"),
-            ("exhaust_rocker_ratio", 1.0, "[default]"),
-            ("spring_rate_N_m", 5880.0, "[default: GX120 Table 3; measure yours]"),
-            ("spring_preload_N", 47.0, "[default: GX120 Table 3]"),
-        ]),
-        ("engine.dipper", [
-            ("enabled", False, "[default: off; the friction correlation holds all the losses (enable with your "
-             "dipper's dimensions, and C_d near 1.2 for a flat plate)]"),
-        ]),
-        ("engine.friction", [
-            ("enabled", True, "[default]"),
-            ("model", "fmep", "[default: a friction correlation, not the GX120's calibrated coefficients]"),
-            ("fmep_constant_Pa", losses.HEYWOOD_SI_FMEP_PA[0], "[default: Heywood 1988 §13.6, SI engines at WOT]"),
-            ("fmep_per_krpm_Pa", losses.HEYWOOD_SI_FMEP_PA[1], "[default: Heywood 1988 §13.6]"),
-            ("fmep_per_krpm2_Pa", losses.HEYWOOD_SI_FMEP_PA[2], "[default: Heywood 1988 §13.6]"
-             + ("; diesels run somewhat higher friction: fit it to a motoring test" if diesel else "")),
-        ]),
-        ("engine.cylinders", [("count", 1, spec)]),
+    return combustion, vaporisation
+
+
+def _valve_table(cycle: str) -> list:
+    """The ``[engine.valves]`` keys: a GX120-size valve train, none for a ported two-stroke."""
+    if cycle == "two-stroke":
+        return [("enabled", False, "[default: a ported two-stroke has no valve train]")]
+    return [
+        ("enabled", True, "[default]"),
+        ("lift_law", "cycloidal", "[default]"),
+        ("intake_cam_lift_m", 0.006, "[default: GX120-size; measure yours]"),
+        ("exhaust_cam_lift_m", 0.006, "[default]"),
+        ("intake_rocker_ratio", 1.0, "[default]"),
+        ("exhaust_rocker_ratio", 1.0, "[default]"),
+        ("spring_rate_N_m", 5880.0, "[default: GX120 Table 3; measure yours]"),
+        ("spring_preload_N", 47.0, "[default: GX120 Table 3]"),
     ]
-    return tables
