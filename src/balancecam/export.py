@@ -303,48 +303,14 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
         if not (np.all(np.isfinite(drw.outline_mm)) and math.isfinite(drw.bore_radius_mm)
                 and all(math.isfinite(v) for vertex in drw.hub_mm for v in vertex)):
             raise UserError("cam drawing: non-finite coordinates; check the lift, radii and keyway")
-        checks = {}
-        with tempfile.TemporaryDirectory(prefix=".cut-", dir=out) as stage:
-            st = Path(stage)
-            staged = []
-            if "dxf" in formats:
-                write_dxf(drw, st / "cam.dxf")
-                checks["cam.dxf"] = verify_dxf(st / "cam.dxf", drw)
-                staged.append("cam.dxf")
-            if "svg" in formats:
-                write_svg(drw, st / "cam.svg")
-                checks["cam.svg"] = verify_svg(st / "cam.svg", drw)
-                staged.append("cam.svg")
-            if "step" in formats:
-                write_step(drw, st / "cam.step", thickness, part=title)
-                checks["cam.step"] = verify_step(st / "cam.step", drw, thickness)
-                staged.append("cam.step")
-            if "pdf" in formats:
-                sheet = write_workshop_drawing(st, drw, lift, base_radius, roller_radius, offset, gear_ratio,
-                                               part=title.replace("balancecam ", "balancing cam plate ", 1),
-                                               plate_material=plate.get("plate_material"),
-                                               plate_thickness_m=thickness, source=source,
-                                               profile_tolerance_mm=drw.info["profile_tolerance_mm"],
-                                               process=man["process"], process_note=man["note"],
-                                               finish_ra_m=man["finish_ra_m"],
-                                               track_chamfer_m=plate.get("plate_chamfer_m"))
-                verify_svg(st / "cam_drawing.svg")
-                staged += sheet["files"]
-                info["workshop_drawing"] = {k: sheet[k] for k in ("sheet", "scale", "profile_tolerance_mm",
-                                                                  "general_tolerance", "process", "finish_ra_um")}
-            for name in staged:
-                os.replace(st / name, out / name)
+        checks, staged, sheet = _write_cut_files(out, formats, drw, lift, base_radius, roller_radius, offset,
+                                                 gear_ratio, title, plate, source, man)
+        if sheet is not None:
+            info["workshop_drawing"] = {k: sheet[k] for k in ("sheet", "scale", "profile_tolerance_mm",
+                                                              "general_tolerance", "process", "finish_ra_um")}
         files += staged
         info["checks"] = checks
-        for name, c in checks.items():
-            key = name.replace(".", "_")
-            info[f"{key}_rolled_peak_accel_m_s2"] = c["rolled_peak_accel_m_s2"]
-            info[f"{key}_accel_error_fraction"] = c["accel_error_fraction"]
-            if "volume_rel_error" in c:
-                info[f"{key}_volume_rel_error"] = float(c["volume_rel_error"])
-        if checks:
-            info["design_peak_accel_m_s2"] = next(iter(checks.values()))["design_peak_accel_m_s2"]
-            info["check_speed_rpm"] = float(speed_rpm)
+        info.update(_check_figures(checks, speed_rpm))
         info["cut_files_time_s"] = time.perf_counter() - start
     if "csv" in formats:
         table = profile_table(lift, base_radius, roller_radius, offset, gear_ratio, csv_step_deg)
@@ -357,3 +323,57 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
         (out / "spring.txt").write_text(spring_order_text(spring))
         files.append("spring.txt")
     return {"files": files, "drawing": info, "info": info, "cam_drawing": drw}
+
+
+def _write_cut_files(out: Path, formats, drw, lift, base_radius, roller_radius, offset, gear_ratio, title, plate,
+                     source, man) -> tuple[dict, list, dict | None]:
+    """Write and read back the cut files and the drawing in a staging folder, then move them into ``out``.
+
+    Returns each cut file's read-back check, the names moved in and the workshop drawing's sheet (None
+    without ``pdf``); a check that fails raises before anything is moved.
+    """
+    checks, staged, sheet = {}, [], None
+    thickness = plate.get("plate_thickness_m")
+    with tempfile.TemporaryDirectory(prefix=".cut-", dir=out) as stage:
+        st = Path(stage)
+        if "dxf" in formats:
+            write_dxf(drw, st / "cam.dxf")
+            checks["cam.dxf"] = verify_dxf(st / "cam.dxf", drw)
+            staged.append("cam.dxf")
+        if "svg" in formats:
+            write_svg(drw, st / "cam.svg")
+            checks["cam.svg"] = verify_svg(st / "cam.svg", drw)
+            staged.append("cam.svg")
+        if "step" in formats:
+            write_step(drw, st / "cam.step", thickness, part=title)
+            checks["cam.step"] = verify_step(st / "cam.step", drw, thickness)
+            staged.append("cam.step")
+        if "pdf" in formats:
+            sheet = write_workshop_drawing(st, drw, lift, base_radius, roller_radius, offset, gear_ratio,
+                                           part=title.replace("balancecam ", "balancing cam plate ", 1),
+                                           plate_material=plate.get("plate_material"),
+                                           plate_thickness_m=thickness, source=source,
+                                           profile_tolerance_mm=drw.info["profile_tolerance_mm"],
+                                           process=man["process"], process_note=man["note"],
+                                           finish_ra_m=man["finish_ra_m"],
+                                           track_chamfer_m=plate.get("plate_chamfer_m"))
+            verify_svg(st / "cam_drawing.svg")
+            staged += sheet["files"]
+        for name in staged:
+            os.replace(st / name, out / name)
+    return checks, staged, sheet
+
+
+def _check_figures(checks: dict, speed_rpm: float) -> dict:
+    """The read-back checks' numbers flattened for the record (``cam_dxf_accel_error_fraction`` ...)."""
+    info = {}
+    for name, c in checks.items():
+        key = name.replace(".", "_")
+        info[f"{key}_rolled_peak_accel_m_s2"] = c["rolled_peak_accel_m_s2"]
+        info[f"{key}_accel_error_fraction"] = c["accel_error_fraction"]
+        if "volume_rel_error" in c:
+            info[f"{key}_volume_rel_error"] = float(c["volume_rel_error"])
+    if checks:
+        info["design_peak_accel_m_s2"] = next(iter(checks.values()))["design_peak_accel_m_s2"]
+        info["check_speed_rpm"] = float(speed_rpm)
+    return info
