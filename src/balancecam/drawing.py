@@ -238,20 +238,11 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
     import matplotlib  # lazy: heavy, only plotting needs it
 
     matplotlib.use("Agg")
-    from matplotlib.backends.backend_pdf import PdfPages  # lazy: heavy, only plotting needs it
     from matplotlib.figure import Figure  # lazy: heavy, only plotting needs it
     from matplotlib.patches import Rectangle  # lazy: heavy, only plotting needs it
 
     out = Path(out_dir)
-    if process is not None and not isinstance(process, str):
-        raise UserError(f"process: {process!r} is not text")
-    if process_note is not None and not isinstance(process_note, str):
-        raise UserError(f"process_note: {process_note!r} is not text")
-    ra_m = DEFAULT_FINISH_RA_M if finish_ra_m is None else float(finish_ra_m)
-    if not (math.isfinite(ra_m) and 0 < ra_m < 1e-4):
-        raise UserError(f"finish_ra_m: {finish_ra_m!r} must be a roughness Ra in metres, 0 < Ra < 1e-4")
-    ra_um = ra_m * 1e6
-    process_text = process.strip() if process and process.strip() else "to be specified"
+    process_text, ra_um = _process_and_finish(process, process_note, finish_ra_m)
     feat = cam_features(lift, base_radius, roller_radius, offset)
     t_mm = None if plate_thickness_m is None else float(plate_thickness_m) * 1e3
     r_out = feat["max"][0]
@@ -291,7 +282,33 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
     thick_text = f"{t_mm:g} mm" if t_mm is not None else "to be specified"
     lines = _notes(ax, (fx0, fy0, tx0, th), drawing, profile_tolerance_mm, ra_um, track_chamfer_m, process_text,
                    process_note)
-    _title_block(ax, (tx0, ty0, tw, th), [
+    _title_block(ax, (tx0, ty0, tw, th), _title_rows(part, mat_name, thick_text, hardness, profile_tolerance_mm,
+                                                     process_text, ra_um, scale, sheet, date, source))
+
+    meta = {"Title": part, "Creator": f"balancecam {__version__}", "Subject": f"cam plate, sheet {sheet}, 1:{scale:g}"}
+    files = _save(fig, out / f"{stem}.pdf", out / svg_name, meta)
+    return {"files": files, "sheet": sheet, "scale": scale,
+            "dimensions_mm": _dimensions(feat, drawing, bore_d, kw, kd, t_mm),
+            "profile_tolerance_mm": profile_tolerance_mm, "general_tolerance": GENERAL_TOLERANCE,
+            "process": process_text, "process_note": process_note, "finish_ra_um": ra_um, "notes": lines}
+
+
+def _process_and_finish(process, process_note, finish_ra_m) -> tuple[str, float]:
+    """The process as printed ("to be specified" when missing) and the track's Ra [µm]; bad values raise."""
+    if process is not None and not isinstance(process, str):
+        raise UserError(f"process: {process!r} is not text")
+    if process_note is not None and not isinstance(process_note, str):
+        raise UserError(f"process_note: {process_note!r} is not text")
+    ra_m = DEFAULT_FINISH_RA_M if finish_ra_m is None else float(finish_ra_m)
+    if not (math.isfinite(ra_m) and 0 < ra_m < 1e-4):
+        raise UserError(f"finish_ra_m: {finish_ra_m!r} must be a roughness Ra in metres, 0 < Ra < 1e-4")
+    return (process.strip() if process and process.strip() else "to be specified"), ra_m * 1e6
+
+
+def _title_rows(part, mat_name, thick_text, hardness, profile_tolerance_mm, process_text, ra_um, scale, sheet, date,
+                source) -> list:
+    """The title block's rows (ISO 7200 fields): (label, text, width [mm]) each."""
+    return [
         [("title", part, 180.0)],
         [("material", mat_name, 135.0), ("thickness", thick_text, 45.0)],
         [("hardness", hardness, 60.0), ("general tolerances", GENERAL_TOLERANCE, 60.0),
@@ -301,31 +318,33 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
         [("scale", f"1:{scale:g}", 25.0), ("sheet", f"{sheet} landscape", 30.0), ("date", date.isoformat(), 30.0),
          ("drawn", f"balancecam {__version__}", 40.0), ("checked", "", 27.5), ("approved", "", 27.5)],
         [("source problem", _source_name(source), 180.0)],
-    ])
+    ]
 
-    files = []
-    rmax, rmin = feat["max"], feat["min"]
-    pdf = out / f"{stem}.pdf"
-    meta = {"Title": part, "Creator": f"balancecam {__version__}", "Subject": f"cam plate, sheet {sheet}, 1:{scale:g}"}
+
+def _save(fig, pdf, svg, meta) -> list[str]:
+    """Write the sheet as PDF (TrueType text) and SVG (text as paths) and read the PDF back; the names written."""
+    import matplotlib  # lazy: heavy, only plotting needs it
+    from matplotlib.backends.backend_pdf import PdfPages  # lazy: heavy, only plotting needs it
+
     with matplotlib.rc_context({"pdf.fonttype": 42, "svg.fonttype": "path"}):
         with PdfPages(pdf, metadata=meta) as pp:
             pp.savefig(fig)
-        files.append(pdf.name)
-        fig.savefig(out / svg_name, format="svg")
-        files.append(svg_name)
+        fig.savefig(svg, format="svg")
     verify_pdf(pdf)
-    return {"files": files, "sheet": sheet, "scale": scale,
-            "dimensions_mm": {"max_radius": rmax[0], "min_radius": rmin[0], "bore": bore_d,
-                              "keyway_width": kw, "keyway_depth": kd, "thickness": t_mm,
-                              "hub_holes": int(drawing.info.get("hub_holes", len(drawing.holes_mm))),
-                              "hub_dowels": int(drawing.info.get("hub_dowels", 0)),
-                              "hub_hole_diameter": drawing.holes_mm[0][2] if drawing.holes_mm else None,
-                              "hub_hole_circle_diameter": (2.0 * drawing.info["hub_hole_circle_radius_mm"]
-                                                           if drawing.holes_mm else None),
-                              "min_convex_curvature_radius": None if feat["convex"] is None else feat["convex"][0],
-                              "min_concave_curvature_radius": None if feat["concave"] is None else feat["concave"][0]},
-            "profile_tolerance_mm": profile_tolerance_mm, "general_tolerance": GENERAL_TOLERANCE,
-            "process": process_text, "process_note": process_note, "finish_ra_um": ra_um, "notes": lines}
+    return [pdf.name, svg.name]
+
+
+def _dimensions(feat, drawing, bore_d, kw, kd, t_mm) -> dict:
+    """The dimensioned values as drawn [mm] (None where the plate has no such feature)."""
+    return {"max_radius": feat["max"][0], "min_radius": feat["min"][0], "bore": bore_d,
+            "keyway_width": kw, "keyway_depth": kd, "thickness": t_mm,
+            "hub_holes": int(drawing.info.get("hub_holes", len(drawing.holes_mm))),
+            "hub_dowels": int(drawing.info.get("hub_dowels", 0)),
+            "hub_hole_diameter": drawing.holes_mm[0][2] if drawing.holes_mm else None,
+            "hub_hole_circle_diameter": (2.0 * drawing.info["hub_hole_circle_radius_mm"]
+                                         if drawing.holes_mm else None),
+            "min_convex_curvature_radius": None if feat["convex"] is None else feat["convex"][0],
+            "min_concave_curvature_radius": None if feat["concave"] is None else feat["concave"][0]}
 
 
 _THICK, _THIN = 0.5 * _PT, 0.25 * _PT   # line widths of the drawing [pt]: visible outlines, thin lines
