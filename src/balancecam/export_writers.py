@@ -151,19 +151,8 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
         raise UserError(f"profile_tolerance_m: {profile_tolerance!r} must be a number > 0")
     if not (0 < bore_diameter):
         raise UserError(f"bore_diameter_m: must be > 0, got {bore_diameter}")
-    if keyway_width is None or keyway_depth is None:
-        kw, kd = hub_el.keyway_for_bore(bore_diameter)
-        keyway_width = kw if keyway_width is None else keyway_width
-        keyway_depth = kd if keyway_depth is None else keyway_depth
-    if keyway_width < 0 or keyway_depth < 0 or keyway_width >= bore_diameter:
-        raise UserError(f"keyway: width {keyway_width} m and depth {keyway_depth} m must be >= 0 "
-                        f"and the width below the bore diameter {bore_diameter} m")
-    circles = [] if holes is None else [c for c in (holes if isinstance(holes, (list, tuple)) else [holes])
-                                        if c is not None]
-    if circles:
-        why = hub_el.holes_conflict(circles, bore_diameter, keyway_width, keyway_depth, math.radians(keyway_angle_deg))
-        if why:
-            raise UserError(f"hub_screw_circle_radius_m: {why}")
+    keyway_width, keyway_depth, circles = _hub_cuts(bore_diameter, keyway_width, keyway_depth, holes,
+                                                    keyway_angle_deg)
     screws = next((c for c in circles if c.kind == "screw"), None)
     dowels = next((c for c in circles if c.kind == "dowel"), None)
     fit_tol = min(tolerance, 0.1 * profile_tolerance)
@@ -181,24 +170,9 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
         raise UserError(f"bore {bore_diameter * 1e3:g} mm with keyway and holes leaves less than 4 mm of material "
                         f"inside the cam's smallest radius {chk['base_circle_radius_m'] * 1e3:.2f} mm")
     mm = 1e3
-    marks, labels = [], []
-    h = 2.5
-    for crank_deg, text in ((0.0, "CRANK 0 TDC"), (360.0, "CRANK 360")):
-        a = math.radians(crank_deg / gear_ratio)
-        if crank_deg > 0 and abs(math.remainder(crank_deg / gear_ratio, 360.0)) < 1e-9:
-            continue
-        c, s = math.cos(a), math.sin(a)
-        marks.append((r_in * c * mm, r_in * s * mm, r_out * c * mm, r_out * s * mm))
-        # label beside the mark, reading along it
-        px, py = -s * 1.2 * h, c * 1.2 * h
-        labels.append((text, r_in * c * mm + px, r_in * s * mm + py, h * 0.6, math.degrees(a)))
     rot = "CW"
-    labels.append((f"{title}; R0 {base_radius * mm:.3f} mm, roller {roller_radius * mm:.3f} mm, "
-                   f"offset {offset * mm:.3f} mm, gear {gear_ratio:g}:1",
-                   -chk["outer_radius_m"] * mm, -chk["outer_radius_m"] * mm - 6.0, h, 0.0))
-    labels.append((f"turns {rot} seen from this face; smallest radius {chk['base_circle_radius_m'] * mm:.3f} mm "
-                   f"at crank {chk['base_circle_at_crank_deg']:.1f} deg; outline ({outline}) within {dev * mm:.4f} mm",
-                   -chk["outer_radius_m"] * mm, -chk["outer_radius_m"] * mm - 6.0 - 1.6 * h, h, 0.0))
+    marks, labels = _marks_and_labels(r_in, r_out, gear_ratio, title, base_radius, roller_radius, offset, chk, rot,
+                                      outline, dev)
     hub = [] if plain else [(x * mm, y * mm, b) for x, y, b in
                             _hub_contour(rb, keyway_width, keyway_depth, math.radians(keyway_angle_deg))]
     info = {
@@ -210,13 +184,7 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
         "keyway_width_mm": keyway_width * mm,
         "keyway_depth_mm": keyway_depth * mm,
         "keyway_angle_deg": keyway_angle_deg,
-        "hub_holes": screws.count if screws is not None else 0,
-        "hub_hole_diameter_mm": screws.diameter_m * mm if screws is not None else 0.0,
-        "hub_hole_circle_radius_mm": screws.circle_radius_m * mm if screws is not None else 0.0,
-        "hub_screw_thread": screws.thread if screws is not None else "",
-        "hub_dowels": dowels.count if dowels is not None else 0,
-        "hub_dowel_diameter_mm": dowels.diameter_m * mm if dowels is not None else 0.0,
-        "hub_dowel_circle_radius_mm": dowels.circle_radius_m * mm if dowels is not None else 0.0,
+        **_hole_info(screws, dowels),
         "base_circle_radius_mm": chk["base_circle_radius_m"] * mm,
         "base_circle_at_crank_deg": chk["base_circle_at_crank_deg"],
         "outer_radius_mm": chk["outer_radius_m"] * mm,
@@ -229,6 +197,61 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     return CamDrawing(outline_mm=xy * mm, hub_mm=hub, bore_radius_mm=rb * mm, marks_mm=marks,
                       labels=labels, deviation_mm=dev * mm, tolerance_mm=fit_tol * mm, info=info, profile=prof,
                       check=check, holes_mm=holes_mm)
+
+
+def _hub_cuts(bore_diameter, keyway_width, keyway_depth, holes, keyway_angle_deg):
+    """The keyway (DIN 6885-1 for the bore where not given) and the hole circles, checked against each other [m]."""
+    if keyway_width is None or keyway_depth is None:
+        kw, kd = hub_el.keyway_for_bore(bore_diameter)
+        keyway_width = kw if keyway_width is None else keyway_width
+        keyway_depth = kd if keyway_depth is None else keyway_depth
+    if keyway_width < 0 or keyway_depth < 0 or keyway_width >= bore_diameter:
+        raise UserError(f"keyway: width {keyway_width} m and depth {keyway_depth} m must be >= 0 "
+                        f"and the width below the bore diameter {bore_diameter} m")
+    circles = [] if holes is None else [c for c in (holes if isinstance(holes, (list, tuple)) else [holes])
+                                        if c is not None]
+    if circles:
+        why = hub_el.holes_conflict(circles, bore_diameter, keyway_width, keyway_depth, math.radians(keyway_angle_deg))
+        if why:
+            raise UserError(f"hub_screw_circle_radius_m: {why}")
+    return keyway_width, keyway_depth, circles
+
+
+def _marks_and_labels(r_in, r_out, gear_ratio, title, base_radius, roller_radius, offset, chk, rot, outline, dev):
+    """The engraved crank marks (radial lines between ``r_in`` and ``r_out`` [m]) and the text lines [mm]."""
+    mm = 1e3
+    marks, labels = [], []
+    h = 2.5
+    for crank_deg, text in ((0.0, "CRANK 0 TDC"), (360.0, "CRANK 360")):
+        a = math.radians(crank_deg / gear_ratio)
+        if crank_deg > 0 and abs(math.remainder(crank_deg / gear_ratio, 360.0)) < 1e-9:
+            continue
+        c, s = math.cos(a), math.sin(a)
+        marks.append((r_in * c * mm, r_in * s * mm, r_out * c * mm, r_out * s * mm))
+        # label beside the mark, reading along it
+        px, py = -s * 1.2 * h, c * 1.2 * h
+        labels.append((text, r_in * c * mm + px, r_in * s * mm + py, h * 0.6, math.degrees(a)))
+    labels.append((f"{title}; R0 {base_radius * mm:.3f} mm, roller {roller_radius * mm:.3f} mm, "
+                   f"offset {offset * mm:.3f} mm, gear {gear_ratio:g}:1",
+                   -chk["outer_radius_m"] * mm, -chk["outer_radius_m"] * mm - 6.0, h, 0.0))
+    labels.append((f"turns {rot} seen from this face; smallest radius {chk['base_circle_radius_m'] * mm:.3f} mm "
+                   f"at crank {chk['base_circle_at_crank_deg']:.1f} deg; outline ({outline}) within {dev * mm:.4f} mm",
+                   -chk["outer_radius_m"] * mm, -chk["outer_radius_m"] * mm - 6.0 - 1.6 * h, h, 0.0))
+    return marks, labels
+
+
+def _hole_info(screws, dowels) -> dict:
+    """The hub screws' and dowels' counts, diameters and circle radii for the drawing's info [mm] (0: none)."""
+    mm = 1e3
+    return {
+        "hub_holes": screws.count if screws is not None else 0,
+        "hub_hole_diameter_mm": screws.diameter_m * mm if screws is not None else 0.0,
+        "hub_hole_circle_radius_mm": screws.circle_radius_m * mm if screws is not None else 0.0,
+        "hub_screw_thread": screws.thread if screws is not None else "",
+        "hub_dowels": dowels.count if dowels is not None else 0,
+        "hub_dowel_diameter_mm": dowels.diameter_m * mm if dowels is not None else 0.0,
+        "hub_dowel_circle_radius_mm": dowels.circle_radius_m * mm if dowels is not None else 0.0,
+    }
 
 
 def _dxf_arcs(arcs_mm):
