@@ -73,36 +73,22 @@ def spring_report(geometry: SpringGeometry, *, min_force_N=None, max_force_N=Non
     mat = g.material_data
     _choice(stress_factor, ("bergstrasser", "wahl"), "stress factor")
     _choice(fatigue_criterion, FATIGUE_CRITERIA, "fatigue criterion")
-    d, D, Na, L0 = g.wire_diameter_m, g.mean_diameter_m, g.active_coils, g.free_length_m
-    G, E, rho = mat.shear_modulus_Pa, mat.youngs_modulus_Pa, mat.density_kg_m3
-    k = g.rate_N_per_m
-    f_min, f_max, y_min, y_max = _working_range(k, min_force_N, max_force_N, min_deflection_m, max_deflection_m)
+    f_min, f_max, y_min, y_max = _working_range(g.rate_N_per_m, min_force_N, max_force_N, min_deflection_m,
+                                                max_deflection_m)
+    report = {**_size_figures(g), "stress_factor": stress_factor,
+              **_load_figures(g, f_min, f_max, y_min, y_max, stress_factor, fatigue_criterion, peened),
+              **_stability_figures(g, y_min, y_max)}
+    report["warnings"] = _warnings(report, mat, forcing_frequency_Hz, index_range, coils_range, overrun,
+                                   solid_safety, surge_ratio)
+    return report
 
+
+def _size_figures(g: SpringGeometry) -> dict[str, Any]:
+    """The spring's sizes, material constants, rate and stress correction factors (the report's first rows)."""
+    mat = g.material_data
+    d, D, Na, G = g.wire_diameter_m, g.mean_diameter_m, g.active_coils, mat.shear_modulus_Pa
     C = g.spring_index
-    strengths = material_strengths(d, mat)
-    s_ut, s_sy, s_su = (strengths["tensile_strength_Pa"], strengths["torsional_yield_Pa"],
-                        strengths["shear_ultimate_Pa"])
-    tau_max = shear_stress(f_max, d, D, stress_factor)
-    tau_min = shear_stress(f_min, d, D, stress_factor)
-    tau_a, tau_m = stress_amplitude_mean(f_min, f_max, d, D, stress_factor)
-    # one static load (min = max force) has no stress amplitude: no fatigue factor (None)
-    fatigue = {c: (float(fatigue_safety_factor(tau_a, tau_m, s_su, c, peened)) if tau_a > 0 else None)
-               for c in FATIGUE_CRITERIA}
-    L_s = g.solid_length_m
-    y_solid = L0 - L_s
-    f_solid = k * y_solid
-    tau_solid = shear_stress(f_solid, d, D, stress_factor)
-    y_cr = _nan_to_none(critical_deflection(L0, D, E, G, g.alpha))
-    f_surge = float(surge_frequency(d, D, Na, G, rho))
-    mass = float(wire_mass(d, D, g.total_coils, rho))
-    active_mass = float(wire_mass(d, D, Na, rho))
-
-    xi = float(y_solid / y_max - 1.0)
-    n_static = s_sy / tau_max
-    n_solid = s_sy / tau_solid
-    n_f = fatigue[fatigue_criterion]
-
-    report = {
+    return {
         "material": mat.key,
         "ends": g.ends,
         "end_support": g.end_support,
@@ -112,20 +98,40 @@ def spring_report(geometry: SpringGeometry, *, min_force_N=None, max_force_N=Non
         "inner_diameter_m": g.inner_diameter_m,
         "active_coils": Na,
         "total_coils": g.total_coils,
-        "free_length_m": L0,
-        "solid_length_m": L_s,
+        "free_length_m": g.free_length_m,
+        "solid_length_m": g.solid_length_m,
         "pitch_m": g.pitch_m,
         "shear_modulus_Pa": G,
-        "youngs_modulus_Pa": E,
-        "density_kg_m3": rho,
-        "rate_N_per_m": k,
+        "youngs_modulus_Pa": mat.youngs_modulus_Pa,
+        "density_kg_m3": mat.density_kg_m3,
+        "rate_N_per_m": g.rate_N_per_m,
         "rate_with_direct_shear_N_per_m": float(rate_with_direct_shear(d, D, Na, G)),
         "spring_index": C,
         "wahl_factor": float(wahl_factor(C)),
         "bergstrasser_factor": float(bergstrasser_factor(C)),
         "shear_stress_factor": float(shear_stress_factor(C)),
         "curvature_factor": float(curvature_factor(C)),
-        "stress_factor": stress_factor,
+    }
+
+
+def _load_figures(g: SpringGeometry, f_min, f_max, y_min, y_max, stress_factor, fatigue_criterion,
+                  peened) -> dict[str, Any]:
+    """Strengths, the working range's stresses, the static, solid and fatigue safety factors and the clash
+    allowance of ``g`` between the forces ``f_min``..``f_max`` [N] (deflections ``y_min``..``y_max`` [m])."""
+    d, D, k = g.wire_diameter_m, g.mean_diameter_m, g.rate_N_per_m
+    strengths = material_strengths(d, g.material_data)
+    s_ut, s_sy, s_su = (strengths["tensile_strength_Pa"], strengths["torsional_yield_Pa"],
+                        strengths["shear_ultimate_Pa"])
+    tau_max = shear_stress(f_max, d, D, stress_factor)
+    tau_min = shear_stress(f_min, d, D, stress_factor)
+    tau_a, tau_m = stress_amplitude_mean(f_min, f_max, d, D, stress_factor)
+    # one static load (min = max force) has no stress amplitude: no fatigue factor (None)
+    fatigue = {c: (float(fatigue_safety_factor(tau_a, tau_m, s_su, c, peened)) if tau_a > 0 else None)
+               for c in FATIGUE_CRITERIA}
+    y_solid = g.free_length_m - g.solid_length_m
+    f_solid = k * y_solid
+    tau_solid = shear_stress(f_solid, d, D, stress_factor)
+    return {
         "tensile_strength_Pa": float(s_ut),
         "torsional_yield_Pa": float(s_sy),
         "shear_ultimate_Pa": float(s_su),
@@ -137,28 +143,35 @@ def spring_report(geometry: SpringGeometry, *, min_force_N=None, max_force_N=Non
         "max_shear_stress_Pa": float(tau_max),
         "alternating_shear_stress_Pa": float(tau_a),
         "mean_shear_stress_Pa": float(tau_m),
-        "static_safety_factor": float(n_static),
+        "static_safety_factor": float(s_sy / tau_max),
         "solid_force_N": f_solid,
         "solid_shear_stress_Pa": float(tau_solid),
-        "solid_safety_factor": float(n_solid),
-        "clash_allowance": xi,
+        "solid_safety_factor": float(s_sy / tau_solid),
+        "clash_allowance": float(y_solid / y_max - 1.0),
         "fatigue_criterion": fatigue_criterion,
         "peened": bool(peened),
-        "fatigue_safety_factor": n_f,
+        "fatigue_safety_factor": fatigue[fatigue_criterion],
         "fatigue_safety_factors": fatigue,
+    }
+
+
+def _stability_figures(g: SpringGeometry, y_min, y_max) -> dict[str, Any]:
+    """Buckling (Eq. 32), surge, mass and stored energy of ``g`` over the deflections ``y_min``..``y_max`` [m]."""
+    mat = g.material_data
+    d, D, Na, L0 = g.wire_diameter_m, g.mean_diameter_m, g.active_coils, g.free_length_m
+    G, E, rho = mat.shear_modulus_Pa, mat.youngs_modulus_Pa, mat.density_kg_m3
+    k = g.rate_N_per_m
+    return {
         "end_condition_constant": g.alpha,
         "slenderness": float(slenderness(L0, D, g.alpha)),
         "stable_free_length_m": float(stable_free_length(D, E, G, g.alpha)),
-        "critical_deflection_m": y_cr,
-        "surge_frequency_Hz": f_surge,
-        "mass_kg": mass,
-        "active_mass_kg": active_mass,
+        "critical_deflection_m": _nan_to_none(critical_deflection(L0, D, E, G, g.alpha)),
+        "surge_frequency_Hz": float(surge_frequency(d, D, Na, G, rho)),
+        "mass_kg": float(wire_mass(d, D, g.total_coils, rho)),
+        "active_mass_kg": float(wire_mass(d, D, Na, rho)),
         "stored_energy_J": float(stored_energy(k, y_min, y_max)),
         "energy_at_max_J": float(stored_energy(k, 0.0, y_max)),
     }
-    report["warnings"] = _warnings(report, mat, forcing_frequency_Hz, index_range, coils_range, overrun,
-                                   solid_safety, surge_ratio)
-    return report
 
 
 def _working_range(k, min_force_N, max_force_N, min_deflection_m, max_deflection_m):
