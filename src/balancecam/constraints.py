@@ -546,6 +546,33 @@ def state_quantities(geo: dict, omega, *, params, hw: Hardware, rate_N_per_m, pr
     q["cam_torque_Nm"] = g * torque
     q["omega_rad_s"] = omega
     omega_cam = omega / g
+    _contact_loads(q, f, geo, omega_cam, hw, plate_thickness_m, coil_end_excess_N, coil_end_bound_N)
+    Wt = _mesh_loads(q, torque, omega, g, hw, plate_thickness_m, mu_a, mu_b)
+    ra, rb = guides.support_reactions(f["side_N"], params.guide_overhang_m - s, params.guide_spacing_m)
+    q["support_a_N"], q["support_b_N"] = ra, rb
+    # the roller's side force bends the rod over its overhang beyond bush A (a = a0 − s)
+    q["rod_moment_Nm"] = rod.rod_bending_moment(f["side_N"], params.guide_overhang_m - s)
+    # the camshaft carries the roller's load and the mesh force W_t / cos α at the cam, their magnitudes added
+    # (their directions depend on where the follower and the crank sit around the cam: the worst case)
+    q["shaft_load_N"] = q["contact_normal_high_N"] + smooth_abs(Wt, 1e-3) / math.cos(hw.gear_pressure_angle_rad)
+    q["shaft_moment_Nm"] = q["shaft_load_N"] * hw.shaft_moment_factor
+    q["sliding_speed_m_s"] = omega * s_t
+    # the frame feels the follower and end coils whole and the active coils' centre of mass at half the lift:
+    # (m_eff − m_s/3 + m_s/2), m_eff = follower + end coils + m_s/3 (mechanism.follower_effective_mass)
+    q["shaking_force_N"] = (mass_kg + spring_mass_kg / 6.0) * omega * omega * s_tt
+    q["unbalance_force_N"] = plate.unbalance_force(unbalance_kg_m, omega_cam)
+    q["gear_power_W"] = torque * omega
+    return q
+
+
+def _contact_loads(q: dict, f: dict, geo: dict, omega_cam, hw: Hardware, plate_thickness_m, coil_end_excess_N,
+                   coil_end_bound_N) -> None:
+    """Add the cam–roller contact's rows to the state quantities ``q`` (see :func:`state_quantities`).
+
+    The contact length, the contact force along the follower and normal to the cam with the coil's wave
+    equation (less and plus ``coil_end_bound_N``), the Hertz pressure to its exponent (a line contact, or a
+    crowned roller's ellipse) and the roller's spin at the cam speed ``omega_cam`` [rad/s].
+    """
     kp = geo["pitch_curvature_1_per_m"]
     R_r = geo["roller_radius_m"]
     L = hw.contact_length(plate_thickness_m)
@@ -570,6 +597,16 @@ def state_quantities(geo: dict, omega, *, params, hw: Hardware, rate_N_per_m, pr
                                                                         hw.contact_modulus_Pa)
     q["roller_speed_rad_s"] = bearings.roller_spin_speed(omega_cam, geo["pitch_radius_m"],
                                                          geo["pitch_radius_slope_m_per_rad"], R_r)
+
+
+def _mesh_loads(q: dict, torque, omega, g, hw: Hardware, plate_thickness_m, mu_a, mu_b):
+    """Add the gear mesh's and the hub's rows to ``q`` (see :func:`state_quantities`); the mesh force W_t [N].
+
+    From the mechanism's torque on the crank ``torque`` [N m] at crank speed ``omega`` [rad/s] and gear
+    ratio ``g``: the pitch-line speed, W_t (with a split gear's spring torque), the velocity factor, the
+    Lewis and contact stresses, the key's pressure and the dowels' bearing pressure. ``mu_a``, ``mu_b``
+    (the guides' friction coefficients in force) are recorded here, in the rows' order.
+    """
     r_gear = hw.crank_pitch_radius_m
     Wt = torque / r_gear
     if hw.anti_backlash_torque_Nm > 0:
@@ -591,21 +628,7 @@ def state_quantities(geo: dict, omega, *, params, hw: Hardware, rate_N_per_m, pr
         q["dowel_bearing_Pa"] = hub.dowel_bearing_pressure(g * torque, hw.hub_dowels.count,
                                                            hw.hub_dowels.circle_radius_m, hw.hub_dowels.diameter_m,
                                                            plate_thickness_m)
-    ra, rb = guides.support_reactions(f["side_N"], params.guide_overhang_m - s, params.guide_spacing_m)
-    q["support_a_N"], q["support_b_N"] = ra, rb
-    # the roller's side force bends the rod over its overhang beyond bush A (a = a0 − s)
-    q["rod_moment_Nm"] = rod.rod_bending_moment(f["side_N"], params.guide_overhang_m - s)
-    # the camshaft carries the roller's load and the mesh force W_t / cos α at the cam, their magnitudes added
-    # (their directions depend on where the follower and the crank sit around the cam: the worst case)
-    q["shaft_load_N"] = q["contact_normal_high_N"] + smooth_abs(Wt, 1e-3) / math.cos(hw.gear_pressure_angle_rad)
-    q["shaft_moment_Nm"] = q["shaft_load_N"] * hw.shaft_moment_factor
-    q["sliding_speed_m_s"] = omega * s_t
-    # the frame feels the follower and end coils whole and the active coils' centre of mass at half the lift:
-    # (m_eff − m_s/3 + m_s/2), m_eff = follower + end coils + m_s/3 (mechanism.follower_effective_mass)
-    q["shaking_force_N"] = (mass_kg + spring_mass_kg / 6.0) * omega * omega * s_tt
-    q["unbalance_force_N"] = plate.unbalance_force(unbalance_kg_m, omega_cam)
-    q["gear_power_W"] = torque * omega
-    return q
+    return Wt
 
 
 def _smooth_min(a, b, eps):
