@@ -98,7 +98,7 @@ def test_annand_coefficient_magnitude():
     # Hand evaluation of Eq. 89–95 at p = 20 bar, T = 2500 K, B = 60 mm, Vp = 2.175 m/s:
     # ρ = 2.787 kg/m³, μ = 6.465e-5 Pa s, Re = 5626, Nu = 0.49 Re^0.7 = 206.5, Ck = 0.1127 W/(m K),
     # Ch = 388 W/(m² K). 1 % covers the rounding of the hand values.
-    h = thermo.annand_convection_coefficient(20e5, 2500.0, 0.06, 2.175)
+    h = thermo.annand_convection_coefficient(20e5 / (287.0 * 2500.0), 2500.0, 0.06, 2.175)
     np.testing.assert_allclose(h, 388.0, rtol=0.01)
 
 

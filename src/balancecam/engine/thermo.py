@@ -170,15 +170,26 @@ def mean_piston_speed(stroke_m, speed_rpm):
     return 2.0 * stroke_m * speed_rpm / 60.0
 
 
-def annand_convection_coefficient(pressure_Pa, temperature_K, bore_m, mean_piston_speed_m_s,
-                                  a_nu=0.49, gas_constant_J_kgK=287.0):
-    """Annand convective heat-transfer coefficient (thesis Eq. 89–94) [W/(m² K)].
+def annand_convection_coefficient(density_kg_m3, temperature_K, bore_m, mean_piston_speed_m_s, a_nu=0.49):
+    """Annand convective heat-transfer coefficient (thesis Eq. 89–95) [W/(m² K)].
 
+    Parameters
+    ----------
+    density_kg_m3 : float or array_like
+        Gas density ρ [kg/m³]: the trapped mass over the volume, or p/(RT).
+    temperature_K : float or array_like
+        Gas temperature at which μ (Eq. 93) and C_k (Eq. 95) are evaluated [K].
+    bore_m, mean_piston_speed_m_s : float
+        B [m] and the mean piston speed V̄_p (Eq. 92) [m/s].
+    a_nu : float
+        Annand's constant a [-].
+
+    Notes
+    -----
     :math:`Nu = a\\,Re^{0.7}`, :math:`Re = \\rho \\bar V_p B/\\mu`,
-    :math:`\\rho = p/(RT)`, :math:`C_h = C_k Nu / B`.
+    :math:`C_h = C_k Nu / B`.
     """
-    rho = pressure_Pa / (gas_constant_J_kgK * temperature_K)
-    re = rho * mean_piston_speed_m_s * bore_m / gas_viscosity(temperature_K)
+    re = density_kg_m3 * mean_piston_speed_m_s * bore_m / gas_viscosity(temperature_K)
     return gas_conductivity(temperature_K) * a_nu * re ** 0.7 / bore_m
 
 
@@ -277,29 +288,12 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
     g = (gamma + 1.0) / (gamma - 1.0)
     num_coef = g * v_prev - v
     den = g * v - v_prev
-    masks = [np.asarray(w[0], dtype=bool) for w in valve_windows]
-    any_open = np.zeros(n, dtype=bool)
-    for mk in masks:
-        any_open |= mk
-    # per-step exchange target and decay (only a few distinct combinations)
-    target = np.zeros(n)
-    decay = np.zeros(n)
-    cache = {}
-    for i in np.nonzero(any_open)[0]:
-        key = tuple(bool(mk[i]) for mk in masks)
-        if key not in cache:
-            cache[key] = gas_exchange_relaxation(step_deg, key, [w[1] for w in valve_windows],
-                                                 [w[2] for w in valve_windows])
-        target[i], decay[i] = cache[key]
+    any_open, target, decay = _exchange_steps(n, step_deg, valve_windows)
     dt = math.radians(step_deg) / omega_rad_s
     R = gas_constant_J_kgK
     ht = heat_transfer
     if ht is not None:
-        a_nu, bore, vp, tw = ht["a_nu"], ht["bore_m"], ht["piston_speed_m_s"], ht["wall_temperature_K"]
-        rad = ANNAND_RADIATION_CONSTANT if ht["radiation"] else 0.0
-        if not 0.0 < tw <= MAX_GAS_TEMPERATURE_K:
-            raise UserError(f"engine.heat_transfer.wall_temperature_K: {tw:g} K is not a cylinder wall temperature; "
-                            f"allowed up to {MAX_GAS_TEMPERATURE_K:g} K (the thesis: 350 K)")
+        a_nu, bore, vp, tw, radiating = _wall_heat_inputs(ht)
     p_out = np.empty(n)
     t_out = np.full(n, np.nan)
     q_out = np.zeros(n)
@@ -329,11 +323,8 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
             if ht is not None:
                 T = p * vl[i - 1] / (mass * R)
                 tf = T if T <= MAX_GAS_TEMPERATURE_K else MAX_GAS_TEMPERATURE_K  # above it in the first pass only
-                rho = mass / vl[i - 1]
-                mu = 7.457e-6 + 4.1547e-8 * tf - 7.4793e-12 * tf * tf
-                kc = 6.1944e-3 + 7.3814e-5 * tf - 1.2491e-8 * tf * tf
-                hc = kc * a_nu * (rho * vp * bore / mu) ** 0.7 / bore
-                hr = rad * (T * T + tw * tw) * (T + tw)
+                hc = annand_convection_coefficient(mass / vl[i - 1], tf, bore, vp, a_nu)
+                hr = annand_radiation_coefficient(T, tw) if radiating else 0.0
                 q = (hc + hr) * (T - tw) * area[i - 1] * dt
             p = (2.0 * (qf_l[i] - q) + p * num_l[i]) / den_l[i]
             if not 0.0 < p * vl[i] / (mass * R) <= (MAX_GAS_TEMPERATURE_K if k > n else math.inf):
@@ -346,6 +337,43 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
                 m_out[i] = mass
                 t_out[i] = p * vl[i] / (mass * R)
     return {"pressure_Pa": p_out, "temperature_K": t_out, "wall_heat_J": q_out, "trapped_mass_kg": m_out}
+
+
+def _exchange_steps(n: int, step_deg, valve_windows):
+    """Where a valve is open over the grid of ``n`` steps, and each open step's exchange target [Pa] and decay.
+
+    The target and decay of :func:`gas_exchange_relaxation` for the valves open in each step (only a few
+    distinct combinations, each evaluated once); 0 where every valve is shut.
+    """
+    masks = [np.asarray(w[0], dtype=bool) for w in valve_windows]
+    any_open = np.zeros(n, dtype=bool)
+    for mk in masks:
+        any_open |= mk
+    target = np.zeros(n)
+    decay = np.zeros(n)
+    cache = {}
+    for i in np.nonzero(any_open)[0]:
+        key = tuple(bool(mk[i]) for mk in masks)
+        if key not in cache:
+            cache[key] = gas_exchange_relaxation(step_deg, key, [w[1] for w in valve_windows],
+                                                 [w[2] for w in valve_windows])
+        target[i], decay[i] = cache[key]
+    return any_open, target, decay
+
+
+def _wall_heat_inputs(ht: dict):
+    """(a, B [m], V̄_p [m/s], T_w [K], radiation on) of :func:`single_zone_cycle`'s ``heat_transfer``.
+
+    Raises
+    ------
+    UserError
+        A wall temperature that is not above 0 K and at most :data:`MAX_GAS_TEMPERATURE_K`.
+    """
+    tw = ht["wall_temperature_K"]
+    if not 0.0 < tw <= MAX_GAS_TEMPERATURE_K:
+        raise UserError(f"engine.heat_transfer.wall_temperature_K: {tw:g} K is not a cylinder wall temperature; "
+                        f"allowed up to {MAX_GAS_TEMPERATURE_K:g} K (the thesis: 350 K)")
+    return ht["a_nu"], ht["bore_m"], ht["piston_speed_m_s"], tw, bool(ht["radiation"])
 
 
 def _nonphysical(T, theta, fuel_heat_J, mass, volume, volumes, gamma, R, charge_T, ht) -> UserError:
