@@ -284,10 +284,6 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
     """
     n = theta_deg.size
     v = np.asarray(volume_m3, dtype=float)
-    v_prev = np.roll(v, 1)
-    g = (gamma + 1.0) / (gamma - 1.0)
-    num_coef = g * v_prev - v
-    den = g * v - v_prev
     any_open, target, decay = _exchange_steps(n, step_deg, valve_windows)
     dt = math.radians(step_deg) / omega_rad_s
     R = gas_constant_J_kgK
@@ -303,12 +299,12 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
     was_open = bool(any_open[0])
     qf = np.asarray(heat_release_J, dtype=float) - np.asarray(vaporisation_J, dtype=float)
     vl, area = v.tolist(), np.asarray(wall_area_m2, dtype=float).tolist()
-    num_l, den_l, qf_l = num_coef.tolist(), den.tolist(), qf.tolist()
+    qf_l = qf.tolist()
     open_l, tgt_l, dec_l = any_open.tolist(), target.tolist(), decay.tolist()
     for k in range(1, 2 * n + 1):
         i = k % n
         if open_l[i]:
-            p_star = p * num_l[i] / den_l[i]
+            p_star = first_law_step(p, vl[i - 1], vl[i], 0.0, gamma)
             p = tgt_l[i] + (p_star - tgt_l[i]) * dec_l[i]
             was_open = True
             q = 0.0
@@ -326,7 +322,7 @@ def single_zone_cycle(theta_deg, volume_m3, wall_area_m2, *, cycle_deg, step_deg
                 hc = annand_convection_coefficient(mass / vl[i - 1], tf, bore, vp, a_nu)
                 hr = annand_radiation_coefficient(T, tw) if radiating else 0.0
                 q = (hc + hr) * (T - tw) * area[i - 1] * dt
-            p = (2.0 * (qf_l[i] - q) + p * num_l[i]) / den_l[i]
+            p = first_law_step(p, vl[i - 1], vl[i], qf_l[i] - q, gamma)
             if not 0.0 < p * vl[i] / (mass * R) <= (MAX_GAS_TEMPERATURE_K if k > n else math.inf):
                 raise _nonphysical(p * vl[i] / (mass * R), float(theta_deg[i]), qf, mass, vl[i - 1], v, gamma, R,
                                    charge_temperature_K, ht)  # not a gas any more
