@@ -267,6 +267,40 @@ def cylinder_cycle(engine: EngineConfig, theta_deg):
     exhaust_open = window_mask(mid, gx.exhaust_open_deg, gx.exhaust_close_deg, spec.pattern_deg)
     windows = [(intake_open, gx.intake_pressure_Pa, gx.intake_flow_deg),
                (exhaust_open, gx.exhaust_pressure_Pa, gx.exhaust_flow_deg)]
+    dq, vap = _fuel_heat(engine, theta_deg, vd)
+    ht = None
+    if engine.heat_transfer.enabled:
+        h = engine.heat_transfer
+        ht = dict(a_nu=h.annand_a, bore_m=g.bore_m, piston_speed_m_s=thermo.mean_piston_speed(g.stroke_m, engine.speed_rpm),
+                  wall_temperature_K=h.wall_temperature_K, radiation=h.radiation)
+    gas = thermo.single_zone_cycle(theta_deg, vol, area, cycle_deg=cyc, step_deg=step, omega_rad_s=omega,
+                                   gamma=engine.gas.gamma, gas_constant_J_kgK=engine.gas.gas_constant_J_kgK,
+                                   charge_temperature_K=engine.atmospheric_temperature_K, valve_windows=windows,
+                                   heat_release_J=dq, vaporisation_J=vap, heat_transfer=ht,
+                                   initial_pressure_Pa=gx.exhaust_pressure_Pa)
+    p = gas["pressure_Pa"]
+    zero = np.zeros(theta_deg.size)
+    dvdth = kin.volume_rate(th, g.bore_m, g.stroke_m, l, method)
+    gauge = p - engine.atmospheric_pressure_Pa
+    comps = {"driving": (gauge * dvdth, zero, zero)}  # Eq. 5, 7
+    m_a, m_b = inertia_mod.reciprocating_masses(g.piston_mass_kg, g.rod_mass_kg, g.rod_fraction_at_pin)
+    if engine.inertia.reciprocating_torque:
+        comps["inertia"] = (zero, zero, inertia_mod.reciprocating_torque_coefficient(th, r, l, m_b, method))
+    else:
+        comps["inertia"] = (zero, zero, zero)
+    comps.update(_loss_torques(engine, theta_deg, p, gauge, m_b))
+    return dict(volume_m3=vol, pressure_Pa=p, temperature_K=gas["temperature_K"], heat_release_J=dq,
+                wall_heat_J=gas["wall_heat_J"], components=comps)
+
+
+def _fuel_heat(engine: EngineConfig, theta_deg, vd):
+    """Fuel heat release δQ_f (Eq. 62–65, 88) and vaporisation heat δQ_vap (Eq. 101) of each step [J].
+
+    The charge is the intake's at the atmospheric temperature in the displaced volume ``vd`` [m³]; every
+    firing of the cycle burns its fraction of it. Zeros where combustion (or vaporisation) is off.
+    """
+    spec, gx = engine.spec, engine.gas_exchange
+    cyc = spec.cycle_deg
     c = engine.combustion
     firings = [f + k * spec.pattern_deg for k in range(int(round(cyc / spec.pattern_deg)))
                for f in spec.firing_tdc_deg[:1]]
@@ -296,26 +330,22 @@ def cylinder_cycle(engine: EngineConfig, theta_deg):
                                        fuel_fractions=fractions, latent_heat_J_kg=engine.vaporisation.latent_heat_J_kg)
     else:
         vap = np.zeros(theta_deg.size)
-    ht = None
-    if engine.heat_transfer.enabled:
-        h = engine.heat_transfer
-        ht = dict(a_nu=h.annand_a, bore_m=g.bore_m, piston_speed_m_s=thermo.mean_piston_speed(g.stroke_m, engine.speed_rpm),
-                  wall_temperature_K=h.wall_temperature_K, radiation=h.radiation)
-    gas = thermo.single_zone_cycle(theta_deg, vol, area, cycle_deg=cyc, step_deg=step, omega_rad_s=omega,
-                                   gamma=engine.gas.gamma, gas_constant_J_kgK=engine.gas.gas_constant_J_kgK,
-                                   charge_temperature_K=engine.atmospheric_temperature_K, valve_windows=windows,
-                                   heat_release_J=dq, vaporisation_J=vap, heat_transfer=ht,
-                                   initial_pressure_Pa=gx.exhaust_pressure_Pa)
-    p = gas["pressure_Pa"]
+    return dq, vap
+
+
+def _loss_torques(engine: EngineConfig, theta_deg, p, gauge, m_b) -> dict:
+    """The valve springs', the dipper's and friction's torque coefficients ``(T0, T1, T2)`` of one cylinder.
+
+    ``p`` and ``gauge`` are the cylinder's absolute and gauge pressure [Pa] at ``theta_deg``, ``m_b`` its
+    reciprocating mass [kg] (the piston friction's pin force).
+    """
+    spec, g, gx = engine.spec, engine.geometry, engine.gas_exchange
+    r, l, method = 0.5 * g.stroke_m, g.rod_length_m, engine.kinematics
+    th = np.radians(theta_deg)
+    omega = engine.speed_rpm * 2.0 * math.pi / 60.0
+    vd = kin.displaced_volume(g.bore_m, g.stroke_m)
     zero = np.zeros(theta_deg.size)
-    dvdth = kin.volume_rate(th, g.bore_m, g.stroke_m, l, method)
-    gauge = p - engine.atmospheric_pressure_Pa
-    comps = {"driving": (gauge * dvdth, zero, zero)}  # Eq. 5, 7
-    m_a, m_b = inertia_mod.reciprocating_masses(g.piston_mass_kg, g.rod_mass_kg, g.rod_fraction_at_pin)
-    if engine.inertia.reciprocating_torque:
-        comps["inertia"] = (zero, zero, inertia_mod.reciprocating_torque_coefficient(th, r, l, m_b, method))
-    else:
-        comps["inertia"] = (zero, zero, zero)
+    comps = {}
     v = engine.valves
     vi = ve = zero
     if v.enabled:
@@ -350,8 +380,7 @@ def cylinder_cycle(engine: EngineConfig, theta_deg):
         comps["friction"] = (dry, visc * np.ones(theta_deg.size), zero)
     else:
         comps["friction"] = (zero, zero, zero)
-    return dict(volume_m3=vol, pressure_Pa=p, temperature_K=gas["temperature_K"], heat_release_J=dq,
-                wall_heat_J=gas["wall_heat_J"], components=comps)
+    return comps
 
 
 def _firing_offsets(engine: EngineConfig):
