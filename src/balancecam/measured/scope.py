@@ -145,6 +145,30 @@ def read_scope_csv(path) -> ScopeRecord:
         column time in seconds, then channels ``ch1``, ``ch2``…).
     """
     path = str(path)
+    rows = _read_rows(path)
+    head = [c.lower() for c in rows[0]]
+    if head[0] == "x-axis" and rows[1] and rows[1][0] and not _is_number(rows[1][0]):
+        return _keysight(rows, path)
+    if head[0] == "x" and "start" in head and "increment" in head:
+        return _rigol(rows, path)
+    if head[0] in _TEKTRONIX_META_KEYS:
+        return _tektronix(rows, path)
+    return _plain(rows, path)
+
+
+#: The first cell of a Tektronix export's metadata rows.
+_TEKTRONIX_META_KEYS = ("record length", "sample interval", "model", "firmware version", "trigger point")
+
+
+def _read_rows(path: str) -> list:
+    """The stripped cells of a CSV file's rows (the delimiter the first 40 lines use most), blank rows at
+    either end dropped.
+
+    Raises
+    ------
+    UserError
+        An unreadable file, or fewer than 3 rows.
+    """
     try:
         text = Path(path).read_text(encoding="utf-8-sig", errors="replace")
     except OSError as exc:
@@ -159,44 +183,53 @@ def read_scope_csv(path) -> ScopeRecord:
         rows.pop(0)
     if len(rows) < 3:
         raise UserError(f"{path}: only {len(rows)} lines; not an oscilloscope record")
+    return rows
+
+
+def _keysight(rows: list, path: str) -> ScopeRecord:
+    """A Keysight/Agilent export: ``x-axis,1[,2]``, a units row, then time, voltage rows."""
+    unit = rows[1][0].strip().lower()
+    scale = _KEYSIGHT_TIME_UNITS.get(unit)
+    if scale is None:
+        raise UserError(f"{path}: Keysight units row gives the time in {rows[1][0]!r}; allowed: "
+                        f"{', '.join(sorted(_KEYSIGHT_TIME_UNITS))}")
+    names = [c for c in rows[0][1:] if c]
+    data = _table(rows, 2, 1 + len(names), path)
+    return ScopeRecord(path, "keysight", data[:, 0] * scale,
+                       {normalise_channel_name(n): data[:, i + 1] for i, n in enumerate(names)})
+
+
+def _rigol(rows: list, path: str) -> ScopeRecord:
+    """A Rigol export: ``X,CH1[,CH2],Start,Increment``, their values, then index, volts rows."""
     head = [c.lower() for c in rows[0]]
+    i_start, i_inc = head.index("start"), head.index("increment")
+    names = [c for c in rows[0][1:i_start] if c]
+    if len(rows[1]) <= max(i_start, i_inc):
+        raise UserError(f"{path}: Rigol header names Start and Increment but the second row does not give them")
+    start, inc = _floats([rows[1][i_start], rows[1][i_inc]], path, 2)
+    if not (np.isfinite(inc) and inc > 0):
+        raise UserError(f"{path}: Rigol header Increment={rows[1][i_inc]!r}; need a positive sample interval")
+    data = _table(rows, 2, 1 + len(names), path)
+    return ScopeRecord(path, "rigol", start + data[:, 0] * inc,
+                       {normalise_channel_name(n): data[:, i + 1] for i, n in enumerate(names)})
 
-    if head[0] == "x-axis" and rows[1] and rows[1][0] and not _is_number(rows[1][0]):
-        unit = rows[1][0].strip().lower()
-        scale = _KEYSIGHT_TIME_UNITS.get(unit)
-        if scale is None:
-            raise UserError(f"{path}: Keysight units row gives the time in {rows[1][0]!r}; allowed: "
-                            f"{', '.join(sorted(_KEYSIGHT_TIME_UNITS))}")
-        names = [c for c in rows[0][1:] if c]
-        data = _table(rows, 2, 1 + len(names), path)
-        return ScopeRecord(path, "keysight", data[:, 0] * scale,
-                           {normalise_channel_name(n): data[:, i + 1] for i, n in enumerate(names)})
 
-    if head[0] == "x" and "start" in head and "increment" in head:
-        i_start, i_inc = head.index("start"), head.index("increment")
-        names = [c for c in rows[0][1:i_start] if c]
-        if len(rows[1]) <= max(i_start, i_inc):
-            raise UserError(f"{path}: Rigol header names Start and Increment but the second row does not give them")
-        start, inc = _floats([rows[1][i_start], rows[1][i_inc]], path, 2)
-        if not (np.isfinite(inc) and inc > 0):
-            raise UserError(f"{path}: Rigol header Increment={rows[1][i_inc]!r}; need a positive sample interval")
-        data = _table(rows, 2, 1 + len(names), path)
-        return ScopeRecord(path, "rigol", start + data[:, 0] * inc,
-                           {normalise_channel_name(n): data[:, i + 1] for i, n in enumerate(names)})
+def _tektronix(rows: list, path: str) -> ScopeRecord:
+    """A Tektronix export: ``key,value`` metadata rows, then ``TIME,CH1[,CH2]`` (or the TDS layout)."""
+    if len(rows[0]) >= 5 and _is_number(rows[0][3]) and _is_number(rows[0][4]):
+        data = _table([r[3:5] for r in rows], 0, 2, path)          # old TDS layout
+        return ScopeRecord(path, "tektronix", data[:, 0], {"ch1": data[:, 1]})
+    for i, r in enumerate(rows):
+        if r and r[0].lower() == "time":
+            names = [c for c in r[1:] if c]
+            data = _table(rows, i + 1, 1 + len(names), path)
+            return ScopeRecord(path, "tektronix", data[:, 0],
+                               {normalise_channel_name(n): data[:, j + 1] for j, n in enumerate(names)})
+    raise UserError(f"{path}: Tektronix-style metadata but no 'TIME,CH…' header row")
 
-    meta_keys = ("record length", "sample interval", "model", "firmware version", "trigger point")
-    if head[0] in meta_keys:
-        if len(rows[0]) >= 5 and _is_number(rows[0][3]) and _is_number(rows[0][4]):
-            data = _table([r[3:5] for r in rows], 0, 2, path)          # old TDS layout
-            return ScopeRecord(path, "tektronix", data[:, 0], {"ch1": data[:, 1]})
-        for i, r in enumerate(rows):
-            if r and r[0].lower() == "time":
-                names = [c for c in r[1:] if c]
-                data = _table(rows, i + 1, 1 + len(names), path)
-                return ScopeRecord(path, "tektronix", data[:, 0],
-                                   {normalise_channel_name(n): data[:, j + 1] for j, n in enumerate(names)})
-        raise UserError(f"{path}: Tektronix-style metadata but no 'TIME,CH…' header row")
 
+def _plain(rows: list, path: str) -> ScopeRecord:
+    """A plain table: a header with a time column and voltage columns, or numbers only."""
     if all(_is_number(c) for c in rows[0] if c):
         ncol = len([c for c in rows[0] if c])
         if ncol < 2:
