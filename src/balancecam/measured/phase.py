@@ -106,51 +106,73 @@ def cycle_shift(angle_deg, omega_rad_s, edges: ToothEdges, method, cycle_deg=720
         first_rev = int(np.round(_mark_angles(edges)[0] / 360.0))
         return float(offset_deg) - 360.0 * (first_rev % 2)
     if method == "reference":
-        if pulses_s is None or len(pulses_s) == 0:
-            raise UserError(f"{where}no phase reference found: no pulse on the reference channel")
-        marks = edges.mark_times_s
-        mark_rev = np.round(_mark_angles(edges) / 360.0).astype(int)
-        parities = set()
-        for p in pulses_s:
-            i = np.searchsorted(marks, p)
-            if i < marks.size:
-                parities.add(int(mark_rev[i]) % 2)
-        if not parities:
-            raise UserError(f"{where}no phase reference found: no reference mark after any of "
-                            f"{len(pulses_s)} reference pulses")
-        if len(parities) > 1:
-            raise UserError(f"{where}reference pulses fall in both revolutions: the reference channel is "
-                            "not once per four-stroke cycle (or the tooth count is wrong)")
-        return float(offset_deg) - 360.0 * parities.pop()
+        return _reference_shift(edges, pulses_s, offset_deg, where)
     if method == "speed":
-        rise = []
-        for s in (0.0, 360.0):
-            psi = np.mod(angle_deg + offset_deg + s, cycle_deg)
-            # 20° bins: wider than the hole the gap leaves in the samples
-            bins = np.floor(psi / 20.0).astype(int)
-            nb = int(round(cycle_deg / 20.0))
-            cnt = np.bincount(bins, minlength=nb)
-            ang = (np.arange(nb) + 0.5) * 20.0
-            filled = cnt > 0
-            if np.ptp(angle_deg) < cycle_deg or filled.sum() < 0.8 * nb:
-                raise UserError(f"{where}record shorter than one cycle: cannot read the speed signature")
-            prof = np.bincount(bins, weights=omega_rad_s, minlength=nb) / np.maximum(cnt, 1)
-            # bins in the hole the gap leaves (single-edge mode): periodic interpolation
-            prof = np.interp(ang, ang[filled], prof[filled], period=cycle_deg)
-            slope = np.roll(prof, -1) - np.roll(prof, 1)
-            firing = np.abs(ang - 360.0) < 180.0
-            rise.append((slope[firing].max(), slope[~firing].max()))
-        a_fire, a_other = rise[0]
-        if a_fire >= a_other:
-            strong, weak, shift = a_fire, a_other, 0.0
-        else:
-            strong, weak, shift = a_other, a_fire, 360.0
-        if not (strong > 0 and strong >= signature_ratio * max(weak, 0.0)):
-            raise UserError(f"{where}no phase reference found: the speed signature is ambiguous (steepest rise "
-                            f"{strong:.3g} vs {weak:.3g} rad/s per 40° in the two revolutions); "
-                            "give --reference-channel or --cycle-phase trigger")
-        return float(offset_deg) + shift
+        return _speed_signature_shift(angle_deg, omega_rad_s, cycle_deg, offset_deg, signature_ratio, where)
     raise UserError(f"cycle phase method {method!r}: allowed {CYCLE_PHASE_METHODS}")
+
+
+def _reference_shift(edges: ToothEdges, pulses_s, offset_deg, where: str) -> float:
+    """:func:`cycle_shift`'s ``"reference"`` method: the revolution whose mark first follows each pulse.
+
+    Raises
+    ------
+    UserError
+        No pulse, no mark after any pulse, or pulses in both revolutions.
+    """
+    if pulses_s is None or len(pulses_s) == 0:
+        raise UserError(f"{where}no phase reference found: no pulse on the reference channel")
+    marks = edges.mark_times_s
+    mark_rev = np.round(_mark_angles(edges) / 360.0).astype(int)
+    parities = set()
+    for p in pulses_s:
+        i = np.searchsorted(marks, p)
+        if i < marks.size:
+            parities.add(int(mark_rev[i]) % 2)
+    if not parities:
+        raise UserError(f"{where}no phase reference found: no reference mark after any of "
+                        f"{len(pulses_s)} reference pulses")
+    if len(parities) > 1:
+        raise UserError(f"{where}reference pulses fall in both revolutions: the reference channel is "
+                        "not once per four-stroke cycle (or the tooth count is wrong)")
+    return float(offset_deg) - 360.0 * parities.pop()
+
+
+def _speed_signature_shift(angle_deg, omega_rad_s, cycle_deg, offset_deg, signature_ratio, where: str) -> float:
+    """:func:`cycle_shift`'s ``"speed"`` method: the revolution with the steepest speed rise (its Notes).
+
+    Raises
+    ------
+    UserError
+        A record shorter than one cycle, or a signature below ``signature_ratio``.
+    """
+    rise = []
+    for s in (0.0, 360.0):
+        psi = np.mod(angle_deg + offset_deg + s, cycle_deg)
+        # 20° bins: wider than the hole the gap leaves in the samples
+        bins = np.floor(psi / 20.0).astype(int)
+        nb = int(round(cycle_deg / 20.0))
+        cnt = np.bincount(bins, minlength=nb)
+        ang = (np.arange(nb) + 0.5) * 20.0
+        filled = cnt > 0
+        if np.ptp(angle_deg) < cycle_deg or filled.sum() < 0.8 * nb:
+            raise UserError(f"{where}record shorter than one cycle: cannot read the speed signature")
+        prof = np.bincount(bins, weights=omega_rad_s, minlength=nb) / np.maximum(cnt, 1)
+        # bins in the hole the gap leaves (single-edge mode): periodic interpolation
+        prof = np.interp(ang, ang[filled], prof[filled], period=cycle_deg)
+        slope = np.roll(prof, -1) - np.roll(prof, 1)
+        firing = np.abs(ang - 360.0) < 180.0
+        rise.append((slope[firing].max(), slope[~firing].max()))
+    a_fire, a_other = rise[0]
+    if a_fire >= a_other:
+        strong, weak, shift = a_fire, a_other, 0.0
+    else:
+        strong, weak, shift = a_other, a_fire, 360.0
+    if not (strong > 0 and strong >= signature_ratio * max(weak, 0.0)):
+        raise UserError(f"{where}no phase reference found: the speed signature is ambiguous (steepest rise "
+                        f"{strong:.3g} vs {weak:.3g} rad/s per 40° in the two revolutions); "
+                        "give --reference-channel or --cycle-phase trigger")
+    return float(offset_deg) + shift
 
 
 def _mark_angles(edges: ToothEdges):
