@@ -245,16 +245,7 @@ def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, refer
     -------
     MeasureResult
     """
-    if teeth < 3:
-        raise UserError(f"--teeth {teeth}: need at least 3")
-    if not 0 <= missing_teeth <= teeth // 4:
-        raise UserError(f"--missing-teeth {missing_teeth}: allowed 0 to {teeth // 4} for {teeth} teeth")
-    if not inertia_kg_m2 > 0:
-        raise UserError(f"--inertia-kg-m2 {inertia_kg_m2:g}: must be > 0")
-    if int(smooth_points) < 1:
-        raise UserError(f"--smooth-points {smooth_points}: must be >= 1")
-    if not paths:
-        raise UserError("no signal files given")
+    _check_measure_inputs(teeth, missing_teeth, inertia_kg_m2, smooth_points, paths)
     _distinct(paths)
     runs, grid, step = [], None, None
     for p in paths:
@@ -281,6 +272,34 @@ def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, refer
     run_torques = np.array([torque_from_speed(r.omega_rad_s, inertia_kg_m2, step, smooth_points) for r in runs])
     torque_se = (run_torques.std(axis=0, ddof=1) / np.sqrt(len(runs)) if len(runs) > 1
                  else np.full_like(torque, np.nan))
+    parameters = {"teeth": teeth, "missing_teeth": missing_teeth, "inertia_kg_m2": inertia_kg_m2,
+                  "cycle": cycle, "cycle_phase": runs[0].info["cycle_phase"], "offset_deg": offset_deg,
+                  "edges": edges, "hysteresis": hysteresis, "remove_dc": remove_dc,
+                  "grid_step_deg": step, "smooth_points": int(smooth_points),
+                  "channel": channel, "reference_channel": reference_channel}
+    summary = _measure_summary(parameters, runs, grid, mean, std, torque, torque_raw, torque_se, spread)
+    return MeasureResult(grid, mean, std, torque, torque_raw, runs, summary)
+
+
+def _check_measure_inputs(teeth, missing_teeth, inertia_kg_m2, smooth_points, paths) -> None:
+    """Refuse :func:`measure`'s wheel, inertia, smoothing and file list where they cannot be used (one line
+    naming the option)."""
+    if teeth < 3:
+        raise UserError(f"--teeth {teeth}: need at least 3")
+    if not 0 <= missing_teeth <= teeth // 4:
+        raise UserError(f"--missing-teeth {missing_teeth}: allowed 0 to {teeth // 4} for {teeth} teeth")
+    if not inertia_kg_m2 > 0:
+        raise UserError(f"--inertia-kg-m2 {inertia_kg_m2:g}: must be > 0")
+    if int(smooth_points) < 1:
+        raise UserError(f"--smooth-points {smooth_points}: must be >= 1")
+    if not paths:
+        raise UserError("no signal files given")
+
+
+def _measure_summary(parameters: dict, runs: list, grid, mean, std, torque, torque_raw, torque_se,
+                     spread: float) -> dict:
+    """:class:`MeasureResult`'s summary: the parameters, each run's statistics, the mean speed's, the
+    run-to-run repeatability and the torque's (smoothed and raw, with its standard error)."""
     per_run = []
     for i, r in enumerate(runs):
         s = speed_statistics(r.omega_rad_s)
@@ -290,11 +309,7 @@ def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, refer
         s["run"] = i + 1
         per_run.append(s)
     summary = {
-        "parameters": {"teeth": teeth, "missing_teeth": missing_teeth, "inertia_kg_m2": inertia_kg_m2,
-                       "cycle": cycle, "cycle_phase": runs[0].info["cycle_phase"], "offset_deg": offset_deg,
-                       "edges": edges, "hysteresis": hysteresis, "remove_dc": remove_dc,
-                       "grid_step_deg": step, "smooth_points": int(smooth_points),
-                       "channel": channel, "reference_channel": reference_channel},
+        "parameters": parameters,
         "runs": per_run,
         "mean": speed_statistics(mean),
         "repeatability": {
@@ -314,7 +329,7 @@ def measure(paths, teeth, inertia_kg_m2, *, missing_teeth=0, channel=None, refer
                    "raw_std_Nm": float(torque_raw.std()),
                    "raw_amplitude_Nm": float(np.ptp(torque_raw))},
     }
-    return MeasureResult(grid, mean, std, torque, torque_raw, runs, summary)
+    return summary
 
 
 def _distinct(paths) -> None:
