@@ -153,34 +153,12 @@ def thesis_cam(crank_angle_deg, torque_Nm, spring_rate, preload, initial_radius,
     """
     if torque_convention not in TORQUE_CONVENTIONS:
         raise UserError(f"torque_convention: {torque_convention!r} is not one of {TORQUE_CONVENTIONS}")
-    if smoothing not in THESIS_SMOOTHING:
-        raise UserError(f"smoothing: {smoothing!r} is not one of {THESIS_SMOOTHING}")
-    cycle = 360.0 * gear_ratio
-    n_float = cycle / step_deg
-    n = int(round(n_float))
-    if n < 3 or abs(n - n_float) > 1e-9:
-        raise UserError(f"step_deg: {step_deg} must divide the cycle of {cycle} deg")
-    theta_deg = step_deg * np.arange(n)
-    t = resample_periodic(crank_angle_deg, torque_Nm, theta_deg, cycle)
-    if smoothing == "movmean":
-        t = moving_average(t, window_points, movmean_endpoints)
-    elif smoothing in SMOOTHING_KINDS:
-        # centred like MATLAB's movmean: half a step early for an even window
-        shift = -0.5 * step_deg if int(window_points) % 2 == 0 else 0.0
-        t = smooth_periodic(t, window_points * step_deg, smoothing, cycle, shift)
-    mean = float(np.mean(t)) if subtract_mean else 0.0
-    t = np.append(t - mean, t[0] - mean)  # i = 0..N, T_N = T_0
+    n, t, mean = _construction_torque(crank_angle_deg, torque_Nm, step_deg, window_points, gear_ratio,
+                                      subtract_mean, smoothing, movmean_endpoints)
     t_cam = t * (gear_ratio if torque_convention == "energy" else 1.0)
     dphi = math.radians(step_deg) / gear_ratio
 
-    r = np.empty(n + 1)
-    tan_psi = np.empty(n + 1)
-    r[0] = initial_radius
-    tan_psi[0] = t_cam[0] / (initial_radius * preload)
-    for i in range(1, n + 1):
-        fs = spring_force(r[i - 1] - initial_radius, spring_rate, preload)
-        tan_psi[i] = t_cam[i] / (r[i - 1] * fs)
-        r[i] = r[i - 1] + dphi * r[i - 1] * tan_psi[i]
+    r, tan_psi = _euler_radius(t_cam, dphi, spring_rate, preload, initial_radius)
     psi = np.arctan(tan_psi)
     theta = np.radians(step_deg) * np.arange(n + 1)
     phi = theta / gear_ratio
@@ -207,6 +185,55 @@ def thesis_cam(crank_angle_deg, torque_Nm, spring_rate, preload, initial_radius,
         pressure_angle_rad=psi, pitch_xy_m=pitch, surface_xy_m=surface,
         closure_error_m=closure, stored_energy_J=energy, cam_work_J=work,
         lift_law=law, detrend_m=closure, check=check)
+
+
+def _construction_torque(crank_angle_deg, torque_Nm, step_deg, window_points, gear_ratio, subtract_mean,
+                         smoothing, movmean_endpoints):
+    """:func:`thesis_cam`'s torque on its construction grid: ``(N, T_0..T_N [N m], the mean removed [N m])``.
+
+    Resampled to ``step_deg``, smoothed, its mean removed (when ``subtract_mean``), the first value
+    repeated at the end (T_N = T_0).
+
+    Raises
+    ------
+    UserError
+        An unknown smoothing, or a step that does not divide the cycle.
+    """
+    if smoothing not in THESIS_SMOOTHING:
+        raise UserError(f"smoothing: {smoothing!r} is not one of {THESIS_SMOOTHING}")
+    cycle = 360.0 * gear_ratio
+    n_float = cycle / step_deg
+    n = int(round(n_float))
+    if n < 3 or abs(n - n_float) > 1e-9:
+        raise UserError(f"step_deg: {step_deg} must divide the cycle of {cycle} deg")
+    theta_deg = step_deg * np.arange(n)
+    t = resample_periodic(crank_angle_deg, torque_Nm, theta_deg, cycle)
+    if smoothing == "movmean":
+        t = moving_average(t, window_points, movmean_endpoints)
+    elif smoothing in SMOOTHING_KINDS:
+        # centred like MATLAB's movmean: half a step early for an even window
+        shift = -0.5 * step_deg if int(window_points) % 2 == 0 else 0.0
+        t = smooth_periodic(t, window_points * step_deg, smoothing, cycle, shift)
+    mean = float(np.mean(t)) if subtract_mean else 0.0
+    t = np.append(t - mean, t[0] - mean)  # i = 0..N, T_N = T_0
+    return n, t, mean
+
+
+def _euler_radius(t_cam, dphi, spring_rate, preload, initial_radius):
+    """Pitch radius r_0..r_N [m] and tan ψ of the thesis' forward-Euler construction (Eq. 105–107).
+
+    ``t_cam`` is the cam torque at each construction point [N m], ``dphi`` the cam step [rad].
+    """
+    n = t_cam.size - 1
+    r = np.empty(n + 1)
+    tan_psi = np.empty(n + 1)
+    r[0] = initial_radius
+    tan_psi[0] = t_cam[0] / (initial_radius * preload)
+    for i in range(1, n + 1):
+        fs = spring_force(r[i - 1] - initial_radius, spring_rate, preload)
+        tan_psi[i] = t_cam[i] / (r[i - 1] * fs)
+        r[i] = r[i - 1] + dphi * r[i - 1] * tan_psi[i]
+    return r, tan_psi
 
 
 # ---------------------------------------------------------------------------
