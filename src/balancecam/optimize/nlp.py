@@ -470,6 +470,31 @@ def _nodes_lift(ctx: _Context, x: dict, c, c0, band, F) -> LiftRows:
     return LiftRows(s, s_phi, s_phi2, start[0], _harmonic_amplitudes(hc, ia, ib), H, lift_zero, band, {})
 
 
+def _construction_points(ctx: _Context, eng: EngineTorque) -> tuple:
+    """(crank grid points per construction step, construction points per cycle) of the construction family.
+
+    Raises
+    ------
+    UserError
+        A ``design.lift.construction_step_deg`` that does not divide the cycle into at least 8 points on the
+        crank grid, or a smoothing window below one construction step.
+    """
+    g, th = eng.gear_ratio, eng.theta_rad
+    grid_deg = math.degrees(th[1] - th[0])
+    step = ctx.settings.construction_step_deg
+    stride, nc = step / grid_deg, 360.0 * g / step
+    if abs(stride - round(stride)) > 1e-9 or abs(nc - round(nc)) > 1e-9 or round(nc) < 8:
+        raise UserError(f"design.lift.construction_step_deg: {step:g} must divide the {360 * g:g}° cycle into at "
+                        f"least 8 points and be a multiple of design.solver.grid_step_deg ({grid_deg:g})")
+    stride, nc = int(round(stride)), int(round(nc))
+    w = ctx.variables["smoothing_window_deg"]
+    if min(w.lower, w.value) < step - 1e-12:
+        raise UserError(f"design.variables.smoothing_window_deg: with design.lift.family = \"construction\" the "
+                        f"window is a moving average of window / {step:g}° points, at least 1 (no smoothing): lower "
+                        f"and value must be ≥ {step:g}, got {w.lower:g} and {w.value:g}")
+    return stride, nc
+
+
 def _construction_lift(ctx: _Context, eng: EngineTorque, x: dict) -> LiftRows:
     r"""Step 2 (construction family): the thesis' construction (Eq. 102–107) as rows of the NLP.
 
@@ -499,18 +524,8 @@ def _construction_lift(ctx: _Context, eng: EngineTorque, x: dict) -> LiftRows:
     B, env, settings, variables = ctx.B, ctx.env, ctx.settings, ctx.variables
     g = eng.gear_ratio
     th = eng.theta_rad
-    grid_deg = math.degrees(th[1] - th[0])
     step = settings.construction_step_deg
-    stride, nc = step / grid_deg, 360.0 * g / step
-    if abs(stride - round(stride)) > 1e-9 or abs(nc - round(nc)) > 1e-9 or round(nc) < 8:
-        raise UserError(f"design.lift.construction_step_deg: {step:g} must divide the {360 * g:g}° cycle into at "
-                        f"least 8 points and be a multiple of design.solver.grid_step_deg ({grid_deg:g})")
-    stride, nc = int(round(stride)), int(round(nc))
-    w = variables["smoothing_window_deg"]
-    if min(w.lower, w.value) < step - 1e-12:
-        raise UserError(f"design.variables.smoothing_window_deg: with design.lift.family = \"construction\" the "
-                        f"window is a moving average of window / {step:g}° points, at least 1 (no smoothing): lower "
-                        f"and value must be ≥ {step:g}, got {w.lower:g} and {w.value:g}")
+    stride, nc = _construction_points(ctx, eng)
     torque = np.asarray(eng.torque(eng.omega_mean_rad_s), dtype=float)[::stride]
     nominal_d = variables["wire_diameter_m"].value
     k = spring_quantities(x, env, nominal_d)["rate"]
@@ -908,15 +923,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     if isinstance(scenarios, EngineTorque):
         scenarios = [Scenario(scenarios)]
     ref = scenarios[0].engine
-    psyms = {name: ca.SX.sym(name) for name in parameters}
-    for name in psyms:
-        if not hasattr(env.limits, name):
-            raise ValueError(f"NLP parameter {name!r} is not a key of design.constraints")
-    lim = dataclasses.replace(env.limits, **psyms) if psyms else env.limits
-    bsyms = {name: ca.SX.sym(f"backoff_{name}") for name in backoffs}
-    ctx = _Context(_Builder(), env, variables, settings, init or {}, lim, psyms, bsyms,
-                   lim.limit_margin + env.backoff, slack, ref.theta_rad, ref.gear_ratio)
-
+    ctx = _context(ref, env, variables, settings, init, parameters, backoffs, slack)
     # 1–2. variables and the lift
     if settings.family == "construction":
         x = {name: ctx.scalar(name) for name in SCALAR_VARIABLES}
@@ -935,13 +942,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
                     mass_kg=spring["mass"], base_radius_m=x["base_radius_m"], spring_mass_kg=spring["spring_mass"],
                     plate_thickness_m=x["plate_thickness_m"], unbalance_kg_m=unbalance)
     # 5–6. dynamics at each operating point; every element's load over the speed range
-    f1 = _surge_frequency(x, spring)
-    zeta = env.hardware.spring_damping_ratio
-
-    def coil_bound(omega):
-        f_cam = float(omega) / (2 * math.pi) / ref.gear_ratio
-        return cons.coil_end_excess_bound(lift.amplitudes, spring["rate"], f_cam, f1, _z_cap(lim), zeta)
-
+    coil_bound = _coil_bound(ctx, lift, x, spring)
     ops = _operating_points(ctx, scenarios, lift, geo, state_kw, plate_I, objective, coil_bound,
                             x["flywheel_inertia_kg_m2"])
     _speed_range_loads(ctx, geo, state_kw, coil_bound)
@@ -954,7 +955,47 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     goal_value = _goal_value(ctx, x, lift, spring, plate_I, ops, weights, scenarios)
     # 8. objective
     obj, var = _objective(ctx, ops, weights, friction_loss, objective, len(scenarios), goal_value)
+    outputs, pvec = _outputs(ctx, lift, ops, spring, friction_loss, var, plate_I, extra, coil_bound, goal_value)
+    return BuiltNLP(ctx.B, obj, outputs, [n for n, _ in ctx.slacks], lift.band, tuple(ctx.psyms), pvec,
+                    tuple(ctx.bsyms))
 
+
+def _context(ref, env: Envelope, variables: dict, settings: NLPSettings, init, parameters: tuple,
+             backoffs: tuple, slack: bool) -> "_Context":
+    """:func:`build`'s context: the builder, the limits with ``parameters`` as symbols, the back-off
+    symbols of ``backoffs``, on the crank grid of the reference engine ``ref``."""
+    psyms = {name: ca.SX.sym(name) for name in parameters}
+    for name in psyms:
+        if not hasattr(env.limits, name):
+            raise ValueError(f"NLP parameter {name!r} is not a key of design.constraints")
+    lim = dataclasses.replace(env.limits, **psyms) if psyms else env.limits
+    bsyms = {name: ca.SX.sym(f"backoff_{name}") for name in backoffs}
+    return _Context(_Builder(), env, variables, settings, init or {}, lim, psyms, bsyms,
+                    lim.limit_margin + env.backoff, slack, ref.theta_rad, ref.gear_ratio)
+
+
+
+def _coil_bound(ctx: "_Context", lift, x: dict, spring: dict):
+    """``omega -> `` the bound on the coil's force beyond the lumped spring at crank speed omega [N]
+    (:func:`balancecam.constraints.coil_end_excess_bound`, with the lift's harmonic amplitudes)."""
+    f1 = _surge_frequency(x, spring)
+    zeta = ctx.env.hardware.spring_damping_ratio
+
+    def coil_bound(omega):
+        f_cam = float(omega) / (2 * math.pi) / ctx.gear_ratio
+        return cons.coil_end_excess_bound(lift.amplitudes, spring["rate"], f_cam, f1, _z_cap(ctx.lim), zeta)
+
+    return coil_bound
+
+
+def _outputs(ctx: "_Context", lift, ops, spring: dict, friction_loss, var, plate_I, extra, coil_bound, goal_value):
+    """The built NLP's named outputs as one CasADi function of ``(x, p)``, and ``p``'s symbol vector.
+
+    The first operating point's lift, speed and torques, the spring's rate and mass, friction, the variances,
+    the plate inertia, the surge and coil-end bounds and the goal's value (numbers as ``0 * rate``, so every
+    output is an expression of x).
+    """
+    env, settings, psyms, bsyms = ctx.env, ctx.settings, ctx.psyms, ctx.bsyms
     Tm0, Tc0, Te0 = ops.torques[0]
     out = {"lift_m": lift.s, "lift_slope_m_per_rad": lift.s_phi, "lift_curvature_m_per_rad2": lift.s_phi2,
            "omega_rad_s": ops.omegas[0], "mechanism_torque_Nm": Tm0, "conservative_torque_Nm": Tc0,
@@ -970,7 +1011,7 @@ def build(scenarios, env: Envelope, variables: dict[str, Variable], settings: NL
     syms = [*psyms.values(), *bsyms.values()]
     pvec = ca.vertcat(*syms) if syms else ca.SX(0, 1)
     outputs = ca.Function("outputs", [ctx.B.vectors()[0], pvec], list(out.values()), ["x", "p"], list(out))
-    return BuiltNLP(ctx.B, obj, outputs, [n for n, _ in ctx.slacks], lift.band, tuple(psyms), pvec, tuple(bsyms))
+    return outputs, pvec
 
 
 @dataclasses.dataclass
