@@ -327,12 +327,8 @@ def spectral_bound(theta_rad, T0, T1, T2, omega_mean_rad_s: float, caps: FamilyC
     :func:`excursion_bound`. The bound is the best Δ's smaller figure.
     """
     t0 = time.perf_counter()
-    th = np.asarray(theta_rad, dtype=float)
-    N = th.size
-    h = float(th[1] - th[0])
+    th, N, h = _cam_turn_grid(theta_rad, caps.gear_ratio)
     g_ratio = caps.gear_ratio
-    if abs(N * h - 2.0 * math.pi * g_ratio) > 1e-6 * N * h:
-        raise ValueError(f"the grid spans {N * h:g} rad, not one cam turn 2π g = {2 * math.pi * g_ratio:g} rad")
     T0, T1, T2 = (np.broadcast_to(np.asarray(c, dtype=float), th.shape) for c in (T0, T1, T2))
     wbar = float(omega_mean_rad_s)
     H = int(caps.max_harmonic)
@@ -395,18 +391,33 @@ def spectral_bound(theta_rad, T0, T1, T2, omega_mean_rad_s: float, caps: FamilyC
         free = max(free or 0.0, min(sf, sb))
     lb, delta, sb, reach, mu, coupling = best
     lb_free = free
-    if reach >= tail:
-        limited = (f"friction: its worst reach above order {K} ({reach:.3g} J, from T_f ≤ {peak:.3g} N m and a "
-                   f"cycle mean ≤ {mu:.3g} N m) is not below the untouchable {tail:.3g} J")
-    elif sb <= lb * (1 + 1e-12):
-        limited = f"the speed excursion: an excursion beyond {delta:.3g} rad/s only forces {sb:.3g} rad/s"
-    else:
-        limited = (f"friction's reach {reach:.3g} J of the untouchable {tail:.3g} J above order {K}"
-                   if reach > 0 else f"the untouchable content above order {K} itself")
+    limited = _limiting(lb, K, tail, reach, peak, mu, delta, sb)
     status = "certified" if lb > 0.0 else "nothing certified: " + limited
     return result(lb, status, limited, tail=tail, friction_reach_J=reach, friction_mean_max_Nm=mu,
                   friction_peak_max_Nm=peak, coupling_J_per_rad_s=coupling, excursion_rad_s=delta,
                   excursion_bound_rad_s=sb, frictionless_velocity_std_rad_s=lb_free)
+
+
+def _cam_turn_grid(theta_rad, gear_ratio: float) -> tuple:
+    """(θ [rad], N, step [rad]) of a uniform crank grid that spans one cam turn 2π g; ValueError if not."""
+    th = np.asarray(theta_rad, dtype=float)
+    N = th.size
+    h = float(th[1] - th[0])
+    if abs(N * h - 2.0 * math.pi * gear_ratio) > 1e-6 * N * h:
+        raise ValueError(f"the grid spans {N * h:g} rad, not one cam turn 2π g = {2 * math.pi * gear_ratio:g} rad")
+    return th, N, h
+
+
+def _limiting(lb, K, tail, reach, peak, mu, delta, sb) -> str:
+    """What limits :func:`spectral_bound`'s figure ``lb``: friction's reach above order ``K`` [J] against the
+    untouchable ``tail`` [J], the speed excursion ``delta`` (whose bound is ``sb``) [rad/s], or the tail."""
+    if reach >= tail:
+        return (f"friction: its worst reach above order {K} ({reach:.3g} J, from T_f ≤ {peak:.3g} N m and a "
+                f"cycle mean ≤ {mu:.3g} N m) is not below the untouchable {tail:.3g} J")
+    if sb <= lb * (1 + 1e-12):
+        return f"the speed excursion: an excursion beyond {delta:.3g} rad/s only forces {sb:.3g} rad/s"
+    return (f"friction's reach {reach:.3g} J of the untouchable {tail:.3g} J above order {K}"
+            if reach > 0 else f"the untouchable content above order {K} itself")
 
 
 def family_caps(engine, env, variables: dict, settings) -> FamilyCaps:
