@@ -235,12 +235,6 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
         dimensioned values [mm], ``profile_tolerance_mm``, ``process`` and
         ``finish_ra_um`` as printed.
     """
-    import matplotlib  # lazy: heavy, only plotting needs it
-
-    matplotlib.use("Agg")
-    from matplotlib.figure import Figure  # lazy: heavy, only plotting needs it
-    from matplotlib.patches import Rectangle  # lazy: heavy, only plotting needs it
-
     out = Path(out_dir)
     process_text, ra_um = _process_and_finish(process, process_note, finish_ra_m)
     feat = cam_features(lift, base_radius, roller_radius, offset)
@@ -254,24 +248,7 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
     kw, kd = drawing.info.get("keyway_width_mm", 0.0), drawing.info.get("keyway_depth_mm", 0.0)
     key_angle = math.radians(drawing.info.get("keyway_angle_deg", 0.0))
 
-    fig = Figure(figsize=(W / 25.4, H / 25.4))
-    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
-    ax.set_xlim(0.0, W)
-    ax.set_ylim(0.0, H)
-    ax.set_axis_off()
-    # frame (ISO 5457) and title block (ISO 7200)
-    fx0, fy0, fx1, fy1 = _MARGIN_LEFT, _MARGIN, W - _MARGIN, H - _MARGIN
-    ax.add_patch(Rectangle((fx0, fy0), fx1 - fx0, fy1 - fy0, fill=False, lw=0.7 * _PT))
-    tw, th = TITLE_BLOCK_MM
-    tx0, ty0 = fx1 - tw, fy0
-    # the plate's centre: the area above the title block, left of the cam data table
-    side_w = (t_mm or 10.0) * k
-    area_x0, area_x1 = fx0, fx1 - _TABLE_W
-    area_y0, area_y1 = fy0 + th + 3.0, fy1
-    view_w = _LEFT + 2.0 * r_out * k + _RIGHT + side_w
-    cx = area_x0 + 0.5 * (area_x1 - area_x0 - view_w) + _LEFT + r_out * k
-    cy = 0.5 * (area_y0 + area_y1)
-    sh = _Sheet(ax, k, cx, cy, r_out)
+    fig, ax, (fx0, fy0, fx1, fy1), (tx0, ty0, tw, th), sh = _sheet_layout(W, H, k, r_out, t_mm)
 
     _plate_view(sh, drawing, kw, kd, key_angle)
     _plate_leaders(sh, feat, drawing, bore_d, kw, kd, key_angle)
@@ -291,6 +268,41 @@ def write_workshop_drawing(out_dir, drawing, lift, base_radius, roller_radius, o
             "dimensions_mm": _dimensions(feat, drawing, bore_d, kw, kd, t_mm),
             "profile_tolerance_mm": profile_tolerance_mm, "general_tolerance": GENERAL_TOLERANCE,
             "process": process_text, "process_note": process_note, "finish_ra_um": ra_um, "notes": lines}
+
+
+def _sheet_layout(W, H, k, r_out, t_mm):
+    """The sheet's figure and axes (paper mm) with its frame drawn (ISO 5457), and where things go.
+
+    Returns ``fig, ax``, the frame's corners ``(x0, y0, x1, y1)``, the title block's ``(x0, y0, width,
+    height)`` (ISO 7200, bottom right) and the :class:`_Sheet` of the plate's view, centred in the area
+    above the title block and left of the cam data table, for a plate of outer radius ``r_out`` [mm]
+    drawn at ``k`` paper mm per mm, its side view ``t_mm`` thick.
+    """
+    import matplotlib  # lazy: heavy, only plotting needs it
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure  # lazy: heavy, only plotting needs it
+    from matplotlib.patches import Rectangle  # lazy: heavy, only plotting needs it
+
+    fig = Figure(figsize=(W / 25.4, H / 25.4))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.set_xlim(0.0, W)
+    ax.set_ylim(0.0, H)
+    ax.set_axis_off()
+    # frame (ISO 5457) and title block (ISO 7200)
+    fx0, fy0, fx1, fy1 = _MARGIN_LEFT, _MARGIN, W - _MARGIN, H - _MARGIN
+    ax.add_patch(Rectangle((fx0, fy0), fx1 - fx0, fy1 - fy0, fill=False, lw=0.7 * _PT))
+    tw, th = TITLE_BLOCK_MM
+    tx0, ty0 = fx1 - tw, fy0
+    # the plate's centre: the area above the title block, left of the cam data table
+    side_w = (t_mm or 10.0) * k
+    area_x0, area_x1 = fx0, fx1 - _TABLE_W
+    area_y0, area_y1 = fy0 + th + 3.0, fy1
+    view_w = _LEFT + 2.0 * r_out * k + _RIGHT + side_w
+    cx = area_x0 + 0.5 * (area_x1 - area_x0 - view_w) + _LEFT + r_out * k
+    cy = 0.5 * (area_y0 + area_y1)
+    sh = _Sheet(ax, k, cx, cy, r_out)
+    return fig, ax, (fx0, fy0, fx1, fy1), (tx0, ty0, tw, th), sh
 
 
 def _process_and_finish(process, process_note, finish_ra_m) -> tuple[str, float]:
