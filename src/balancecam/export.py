@@ -284,15 +284,7 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
         moved in only when every check has passed.
     """
     out = Path(out_dir)
-    formats = tuple(formats)
-    bad = [f for f in formats if f not in FORMATS]
-    if bad:
-        raise UserError(f"format: {bad[0]!r} is not one of {FORMATS + ('all',)}")
-    man = check_manufacture(manufacture)
-    plate = plate or {}
-    thickness = plate.get("plate_thickness_m")
-    if "step" in formats and thickness is None:
-        raise UserError("plate_thickness_m: missing; cam.step needs the plate thickness")
+    formats, man, plate = _export_inputs(formats, manufacture, plate)
     files, info, drw = [], {}, None
     start = time.perf_counter()
     if any(f in formats for f in ("dxf", "svg", "step", "pdf")):
@@ -313,16 +305,40 @@ def export_cam(out_dir, lift, base_radius, roller_radius, offset=0.0, gear_ratio
         info.update(_check_figures(checks, speed_rpm))
         info["cut_files_time_s"] = time.perf_counter() - start
     if "csv" in formats:
-        table = profile_table(lift, base_radius, roller_radius, offset, gear_ratio, csv_step_deg)
-        write_csv(out / "profile.csv", table)
-        verify_csv(out / "profile.csv", table)
-        files.append("profile.csv")
+        files.append(_write_profile_csv(out, lift, base_radius, roller_radius, offset, gear_ratio, csv_step_deg))
     if "spring" in formats:
         if spring is None:
             raise UserError("spring: no spring section given, cannot write spring.txt")
         (out / "spring.txt").write_text(spring_order_text(spring))
         files.append("spring.txt")
     return {"files": files, "drawing": info, "info": info, "cam_drawing": drw}
+
+
+def _export_inputs(formats, manufacture, plate) -> tuple:
+    """:func:`export_cam`'s formats (a tuple), manufacture (:func:`check_manufacture`) and plate (a dict).
+
+    Raises
+    ------
+    UserError
+        An unknown format, a bad manufacture entry, or ``step`` without the plate thickness.
+    """
+    formats = tuple(formats)
+    bad = [f for f in formats if f not in FORMATS]
+    if bad:
+        raise UserError(f"format: {bad[0]!r} is not one of {FORMATS + ('all',)}")
+    man = check_manufacture(manufacture)
+    plate = plate or {}
+    if "step" in formats and plate.get("plate_thickness_m") is None:
+        raise UserError("plate_thickness_m: missing; cam.step needs the plate thickness")
+    return formats, man, plate
+
+
+def _write_profile_csv(out: Path, lift, base_radius, roller_radius, offset, gear_ratio, csv_step_deg) -> str:
+    """Write and read back ``profile.csv``, the point list every ``csv_step_deg`` of cam; its name."""
+    table = profile_table(lift, base_radius, roller_radius, offset, gear_ratio, csv_step_deg)
+    write_csv(out / "profile.csv", table)
+    verify_csv(out / "profile.csv", table)
+    return "profile.csv"
 
 
 def _write_cut_files(out: Path, formats, drw, lift, base_radius, roller_radius, offset, gear_ratio, title, plate,
