@@ -145,12 +145,7 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     -------
     CamDrawing
     """
-    if profile_tolerance is None:
-        profile_tolerance = PROFILE_TOLERANCE_MM * 1e-3
-    if not (math.isfinite(profile_tolerance) and profile_tolerance > 0):
-        raise UserError(f"profile_tolerance_m: {profile_tolerance!r} must be a number > 0")
-    if not (0 < bore_diameter):
-        raise UserError(f"bore_diameter_m: must be > 0, got {bore_diameter}")
+    profile_tolerance = _checked_profile_tolerance(profile_tolerance, bore_diameter)
     keyway_width, keyway_depth, circles = _hub_cuts(bore_diameter, keyway_width, keyway_depth, holes,
                                                     keyway_angle_deg)
     screws = next((c for c in circles if c.kind == "screw"), None)
@@ -163,12 +158,7 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     xy = prof.sample(4096)
     rb = 0.5 * bore_diameter
     plain = keyway_width == 0 or keyway_depth == 0
-    hub_r = max([rb if plain else rb + keyway_depth] + [c.outer_radius_m for c in circles])
-    r_out = chk["base_circle_radius_m"] - 1.5e-3
-    r_in = max(hub_r + 1.5e-3, r_out - 10e-3)
-    if r_out - r_in < 1e-3:
-        raise UserError(f"bore {bore_diameter * 1e3:g} mm with keyway and holes leaves less than 4 mm of material "
-                        f"inside the cam's smallest radius {chk['base_circle_radius_m'] * 1e3:.2f} mm")
+    r_in, r_out = _mark_ring(bore_diameter, 0.0 if plain else keyway_depth, circles, chk["base_circle_radius_m"])
     mm = 1e3
     rot = "CW"
     marks, labels = _marks_and_labels(r_in, r_out, gear_ratio, title, base_radius, roller_radius, offset, chk, rot,
@@ -197,6 +187,36 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     return CamDrawing(outline_mm=xy * mm, hub_mm=hub, bore_radius_mm=rb * mm, marks_mm=marks,
                       labels=labels, deviation_mm=dev * mm, tolerance_mm=fit_tol * mm, info=info, profile=prof,
                       check=check, holes_mm=holes_mm)
+
+
+def _checked_profile_tolerance(profile_tolerance, bore_diameter) -> float:
+    """The track's profile tolerance [m] (default :data:`PROFILE_TOLERANCE_MM`), refusing it or the bore
+    [m] where not a number above 0 (:class:`~balancecam.errors.UserError` naming the key)."""
+    if profile_tolerance is None:
+        profile_tolerance = PROFILE_TOLERANCE_MM * 1e-3
+    if not (math.isfinite(profile_tolerance) and profile_tolerance > 0):
+        raise UserError(f"profile_tolerance_m: {profile_tolerance!r} must be a number > 0")
+    if not (0 < bore_diameter):
+        raise UserError(f"bore_diameter_m: must be > 0, got {bore_diameter}")
+    return profile_tolerance
+
+
+def _mark_ring(bore_diameter, keyway_depth, circles, base_circle_radius) -> tuple:
+    """(inner, outer) radius [m] of the ring the engraved marks use: 1.5 mm clear of the hub's cuts (bore,
+    keyway of depth ``keyway_depth``, hole circles) and inside the cam's smallest radius, at most 10 mm wide.
+
+    Raises
+    ------
+    UserError
+        Less than 1 mm of ring left (the hub's cuts reach within 4 mm of the cam's smallest radius).
+    """
+    hub_r = max([0.5 * bore_diameter + keyway_depth] + [c.outer_radius_m for c in circles])
+    r_out = base_circle_radius - 1.5e-3
+    r_in = max(hub_r + 1.5e-3, r_out - 10e-3)
+    if r_out - r_in < 1e-3:
+        raise UserError(f"bore {bore_diameter * 1e3:g} mm with keyway and holes leaves less than 4 mm of material "
+                        f"inside the cam's smallest radius {base_circle_radius * 1e3:.2f} mm")
+    return r_in, r_out
 
 
 def _hub_cuts(bore_diameter, keyway_width, keyway_depth, holes, keyway_angle_deg):
