@@ -166,7 +166,9 @@ def _positive(name, v):
         raise UserError(f"--{name.replace('_', '-')}: must be > 0, got {v:g}")
 
 
-def run(args):
+def _check_args(args) -> None:
+    """Refuse the ``cam`` command's sizes, angles, ratio and tolerance where out of range, and a problem file
+    given as the lift table (one line naming the option)."""
     for name in ("roller_radius_mm", "gear_ratio", "bore_mm", "tolerance_mm"):
         _positive(name, getattr(args, name))
     for name in ("base_circle_mm", "prime_circle_mm", "plate_thickness_mm"):
@@ -189,6 +191,35 @@ def run(args):
     if str(args.lift_csv).lower().endswith(".toml"):
         raise UserError(f"LIFT.csv: {args.lift_csv} is a problem file; `balancecam solve {args.lift_csv}` designs "
                         f"a cam, `balancecam cam` checks a lift table")
+
+
+def _check_record(args, res: dict, r0: float, size_flag: str, table_info: dict) -> dict:
+    """``check.json``: the verdict, the inputs in SI, the table's reading, the geometry, every check of
+    :func:`balancecam.cam_check.lift_table_check` (``res``) and the pressure-angle, undercut and closure
+    figures."""
+    chk, checks, failed, verdict = res["geometry"], res["checks"], res["failed"], res["verdict"]
+    rr, e, g = args.roller_radius_mm * 1e-3, args.offset_mm * 1e-3, args.gear_ratio
+    kw, kd, bore = res["keyway_width_m"], res["keyway_depth_m"], args.bore_mm * 1e-3
+    psi, limit = checks["pressure_angle"]["value"], args.max_pressure_angle_deg
+    return {
+        "verdict": verdict, "failed": failed,
+        "inputs": {"lift_table": str(args.lift_csv), "base_circle_m": chk["base_circle_radius_m"],
+                   "prime_circle_m": r0, "base_radius_m": r0, "given": size_flag.lstrip("-"),
+                   "roller_radius_m": rr, "offset_m": e, "gear_ratio": g, "bore_diameter_m": bore,
+                   "keyway_width_m": kw, "keyway_depth_m": kd},
+        "table": table_info,
+        "geometry": chk,
+        "checks": {k: {kk: vv for kk, vv in c.items()} for k, c in checks.items()},
+        "constraints": {
+            "pressure_angle": {"value_deg": psi, "limit_deg": limit, "margin_deg": limit - psi, "ok": psi <= limit},
+            "undercut": {"min_margin": chk["min_undercut_margin"], "limit": 0.0, "ok": not chk["undercut"]},
+            "closure": {"jump_m": table_info["closure_jump_m"], "closed_table": table_info["closed_table"]},
+        },
+    }
+
+
+def run(args):
+    _check_args(args)
     rr, e = args.roller_radius_mm * 1e-3, args.offset_mm * 1e-3
     size_mm = args.base_circle_mm if args.base_circle_mm is not None else args.prime_circle_mm
     size_flag = "--base-circle-mm" if args.base_circle_mm is not None else "--prime-circle-mm"
@@ -216,22 +247,7 @@ def run(args):
                            min_web_m=args.min_web_mm * 1e-3)
     chk, checks, failed, verdict = res["geometry"], res["checks"], res["failed"], res["verdict"]
     kw, kd, bore = res["keyway_width_m"], res["keyway_depth_m"], args.bore_mm * 1e-3
-    psi, limit = checks["pressure_angle"]["value"], args.max_pressure_angle_deg
-    check = {
-        "verdict": verdict, "failed": failed,
-        "inputs": {"lift_table": str(args.lift_csv), "base_circle_m": chk["base_circle_radius_m"],
-                   "prime_circle_m": r0, "base_radius_m": r0, "given": size_flag.lstrip("-"),
-                   "roller_radius_m": rr, "offset_m": e, "gear_ratio": g, "bore_diameter_m": bore,
-                   "keyway_width_m": kw, "keyway_depth_m": kd},
-        "table": table_info,
-        "geometry": chk,
-        "checks": {k: {kk: vv for kk, vv in c.items()} for k, c in checks.items()},
-        "constraints": {
-            "pressure_angle": {"value_deg": psi, "limit_deg": limit, "margin_deg": limit - psi, "ok": psi <= limit},
-            "undercut": {"min_margin": chk["min_undercut_margin"], "limit": 0.0, "ok": not chk["undercut"]},
-            "closure": {"jump_m": table_info["closure_jump_m"], "closed_table": table_info["closed_table"]},
-        },
-    }
+    check = _check_record(args, res, r0, size_flag, table_info)
     title = f"balancecam cam {Path(args.lift_csv).name}" + (f" - FAILS {', '.join(failed)}" if failed else "")
     note = None
     with result_dir(out) as tmp:
