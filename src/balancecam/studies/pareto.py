@@ -265,19 +265,7 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
     -------
     ParetoResult
     """
-    if problem.mechanism is None or problem.design is None:
-        raise UserError("pareto needs [mechanism] and [design] sections in the problem file")
-    obj = get_objective(objective)
-    if start not in ("nearest", "bound"):
-        raise UserError(f"--start: {start!r} is not one of nearest, bound")
-    if points < 2:
-        raise UserError(f"--points: need at least 2, got {points}")
-    if workers is not None and workers < 1:
-        raise UserError(f"--workers: must be ≥ 1, got {workers}")
-    if designs not in ("all", "knee", "none"):
-        raise UserError(f"--designs: {designs!r} is not one of all, knee, none")
-    if html not in ("all", "knee", "none"):
-        raise UserError(f"--html: {html!r} is not one of all, knee, none")
+    obj = _sweep_inputs(problem, objective, start, points, workers, designs, html)
     files, keep = designs == "all", designs == "knee"
     floor = objective_floor(problem, obj)
     progress = Progress(points, f"pareto {problem.name}", stream=stream)
@@ -317,42 +305,75 @@ def sweep(problem, *, objective: str = "friction", points: int = 15, workers: in
                 progress.update(started=1)
                 finish(eps, solve_point(*task(eps)))
         else:
-            # chains of neighbouring levels, one per worker, each point started from the previous
-            # point of its chain (a warm start is only as good as its neighbour is near). The top
-            # chain starts below the anchor, the second at the smallest budget from the convex
-            # bound's start (as solve's; measured on gx120_optimal: 53 IPOPT iterations there,
-            # against 128 from a flat lift),
-            # any further ones spread between; a chain that finishes takes the pending level
-            # nearest its last, so the chains walk towards each other and meet where the work
-            # balances. With --start bound every point starts from the convex bound instead.
-            asc = sorted(pending)
-            n = min(k, len(asc))
-            firsts = [asc[-1]] + [asc[round((i - 1) * len(asc) / (n - 1))] for i in range(1, n)]
-            from_bound = {}   # an empty start: solve_problem's convex-bound start, not the nearest point
-            running = {}
-
-            def submit(c, eps, init):
-                pending.remove(eps)
-                t = task(eps)
-                init = init if start == "nearest" else None
-                running[executor.submit(solve_point, *t[:3], init if init is not None else t[3], *t[4:])] = (c, eps)
-                progress.update(started=1)
-
-            for c, eps in enumerate(firsts):
-                submit(c, eps, from_bound if c else None)
-            while running:
-                done = next(cf.as_completed(running))
-                c, last = running.pop(done)
-                r = done.result()
-                finish(last, r)
-                if pending:
-                    submit(c, min(pending, key=lambda e: abs(e - last)), r["init"] if r["status"] == "optimal" else None)
+            _run_chains(executor, k, pending, task, finish, start, progress)
     finally:
         close()
     wall = time.perf_counter() - t0
     pts = [results[float(e)] for e in levels] + [anchor]
     knee = _mark_front(pts, obj.column, html)
     return ParetoResult(obj, pts, knee, floor, wall, k, start)
+
+
+def _sweep_inputs(problem, objective: str, start: str, points: int, workers, designs: str, html: str):
+    """:func:`sweep`'s objective (:func:`get_objective`), after refusing what it cannot sweep.
+
+    Raises
+    ------
+    UserError
+        A problem without ``[mechanism]`` or ``[design]``, or an option out of its allowed values.
+    """
+    if problem.mechanism is None or problem.design is None:
+        raise UserError("pareto needs [mechanism] and [design] sections in the problem file")
+    obj = get_objective(objective)
+    if start not in ("nearest", "bound"):
+        raise UserError(f"--start: {start!r} is not one of nearest, bound")
+    if points < 2:
+        raise UserError(f"--points: need at least 2, got {points}")
+    if workers is not None and workers < 1:
+        raise UserError(f"--workers: must be ≥ 1, got {workers}")
+    if designs not in ("all", "knee", "none"):
+        raise UserError(f"--designs: {designs!r} is not one of all, knee, none")
+    if html not in ("all", "knee", "none"):
+        raise UserError(f"--html: {html!r} is not one of all, knee, none")
+    return obj
+
+
+def _run_chains(executor, k: int, pending: list, task, finish, start: str, progress) -> None:
+    """Solve the ε levels ``pending`` on ``executor``'s ``k`` workers in chains (see the comment).
+
+    ``task(eps)`` gives a level's :func:`solve_point` arguments, ``finish(eps, result)`` records it; the
+    levels are taken off ``pending`` as they are sent.
+    """
+    # chains of neighbouring levels, one per worker, each point started from the previous
+    # point of its chain (a warm start is only as good as its neighbour is near). The top
+    # chain starts below the anchor, the second at the smallest budget from the convex
+    # bound's start (as solve's; measured on gx120_optimal: 53 IPOPT iterations there,
+    # against 128 from a flat lift),
+    # any further ones spread between; a chain that finishes takes the pending level
+    # nearest its last, so the chains walk towards each other and meet where the work
+    # balances. With --start bound every point starts from the convex bound instead.
+    asc = sorted(pending)
+    n = min(k, len(asc))
+    firsts = [asc[-1]] + [asc[round((i - 1) * len(asc) / (n - 1))] for i in range(1, n)]
+    from_bound = {}   # an empty start: solve_problem's convex-bound start, not the nearest point
+    running = {}
+
+    def submit(c, eps, init):
+        pending.remove(eps)
+        t = task(eps)
+        init = init if start == "nearest" else None
+        running[executor.submit(solve_point, *t[:3], init if init is not None else t[3], *t[4:])] = (c, eps)
+        progress.update(started=1)
+
+    for c, eps in enumerate(firsts):
+        submit(c, eps, from_bound if c else None)
+    while running:
+        done = next(cf.as_completed(running))
+        c, last = running.pop(done)
+        r = done.result()
+        finish(last, r)
+        if pending:
+            submit(c, min(pending, key=lambda e: abs(e - last)), r["init"] if r["status"] == "optimal" else None)
 
 
 def _mark_front(pts: list, column: str, html: str):
