@@ -540,6 +540,70 @@ def _flywheel_family(problem, cycle, levels, column) -> dict:
                       "residual_velocity_std_rad_s": np.array([fw.speed_std(th, engine, I0 + g, wbar) for g in grid])}}
 
 
+def _family_inputs(problem, objective: str, designs: str, workers):
+    """:func:`family_sweep`'s objective (of :data:`~balancecam.optimize.front.FAMILY_OBJECTIVES`), after
+    refusing a problem without ``[mechanism]`` or ``[design]`` and options out of their values (UserError)."""
+    if problem.mechanism is None or problem.design is None:
+        raise UserError("pareto needs [mechanism] and [design] sections in the problem file")
+    obj = FAMILY_OBJECTIVES.get(objective)
+    if obj is None:
+        raise UserError(f"--objective: {objective!r} is not one of {', '.join(FAMILY_OBJECTIVES)}")
+    if designs not in ("knee", "none"):
+        raise UserError(f"--designs: a family front writes the knee's folder or none, got {designs!r}")
+    if workers is not None and workers < 1:
+        raise UserError(f"--workers: must be ≥ 1, got {workers}")
+    return obj
+
+
+def _run_families(problem, objective: str, tasks: list, init, keep: bool, k: int, progress) -> dict:
+    """Family → its chain's points (:func:`family_chain`) for each ``(family, levels)`` of ``tasks``, from the
+    speed design's start ``init``: in this process when ``k`` is 1, else one process per family."""
+    results = {}
+    if k == 1:
+        for fam, levs in tasks:
+            progress.update(started=len(levs))
+            results[fam] = family_chain(problem, fam, objective, levs, init, keep)
+            progress.update(finished=len(levs), failed=sum(not r["feasible"] for r in results[fam]))
+    else:
+        with cf.ProcessPoolExecutor(max_workers=min(k, 2), mp_context=multiprocessing.get_context("spawn"),
+                                    initializer=worker_init) as pool:  # SIGINT: the parent stops them
+            futures = {pool.submit(family_chain, problem, fam, objective, levs, init, keep): fam
+                       for fam, levs in tasks}
+            progress.update(started=sum(len(levs) for _, levs in tasks))
+            for fut in cf.as_completed(futures):
+                fam = futures[fut]
+                results[fam] = fut.result()
+                progress.update(finished=len(results[fam]), failed=sum(not r["feasible"] for r in results[fam]))
+    return results
+
+
+def _family_knee(pts: list, column: str, html: str):
+    """Index each point, mark the "both" front's feasible non-dominated points and its knee (in place), and
+    move the kept design into files for the point whose folder ``--designs knee`` writes: the knee, or the
+    smoothest feasible point of a front without one. Returns that point (None without a feasible point)."""
+    # the knee of the "both" front: its feasible, non-dominated points
+    for i, p in enumerate(pts):
+        p["index"] = i
+        p["on_front"] = p["knee"] = False
+    both = [p for p in pts if p["family"] == "both" and p["feasible"]]
+    if both:
+        x = np.array([p["values"][column] for p in both])
+        y = np.array([p["values"]["residual_velocity_std_rad_s"] for p in both])
+        dom = dominated_mask(x, y, np.ones(x.size, bool))
+        front = sorted((i for i in range(x.size) if not dom[i]), key=lambda i: x[i])
+        for i in front:
+            both[i]["on_front"] = True
+        kf = knee_index(x[front], y[front])
+        shown = both[front[kf]] if kf is not None else min(both, key=lambda p: p["values"]["residual_velocity_std_rad_s"])
+        shown["knee"] = kf is not None
+    else:
+        shown = None   # the folder --designs knee writes: the knee, or the smoothest point of a front without one
+    for p in pts:
+        kept = p.pop("design", None)
+        p["files"] = design_files(kept, html != "none") if (p is shown and kept is not None) else {}
+    return shown
+
+
 def family_sweep(problem, *, objective: str = "added_mass", points: int = 9, workers: int | None = None,
                  designs: str = "knee", html: str = "all", stream=None) -> FamilyResult:
     """Fronts of added mass (or inertia) against residual speed std for three families.
@@ -576,15 +640,7 @@ def family_sweep(problem, *, objective: str = "added_mass", points: int = 9, wor
     Each NLP family is one chain in ascending level, every point started from
     the previous one (one NLP per family: the level is a row bound only).
     """
-    if problem.mechanism is None or problem.design is None:
-        raise UserError("pareto needs [mechanism] and [design] sections in the problem file")
-    obj = FAMILY_OBJECTIVES.get(objective)
-    if obj is None:
-        raise UserError(f"--objective: {objective!r} is not one of {', '.join(FAMILY_OBJECTIVES)}")
-    if designs not in ("knee", "none"):
-        raise UserError(f"--designs: a family front writes the knee's folder or none, got {designs!r}")
-    if workers is not None and workers < 1:
-        raise UserError(f"--workers: must be ≥ 1, got {workers}")
+    obj = _family_inputs(problem, objective, designs, workers)
     t0 = time.perf_counter()
     cycle = operating_points(problem, problem.design.solver.verify_step_deg)[0][2]
     progress = Progress(1 + 2 * points, f"pareto {problem.name} ({obj.name})", stream=stream)
@@ -602,22 +658,7 @@ def family_sweep(problem, *, objective: str = "added_mass", points: int = 9, wor
     k = 2 if workers is None else workers
     tasks = [("mechanism", mech_levels), ("both", list(levels))]
     progress.total = 1 + len(mech_levels) + len(levels)
-    results = {}
-    if k == 1:
-        for fam, levs in tasks:
-            progress.update(started=len(levs))
-            results[fam] = family_chain(problem, fam, obj.name, levs, anchor["init"], keep)
-            progress.update(finished=len(levs), failed=sum(not r["feasible"] for r in results[fam]))
-    else:
-        with cf.ProcessPoolExecutor(max_workers=min(k, 2), mp_context=multiprocessing.get_context("spawn"),
-                                    initializer=worker_init) as pool:  # SIGINT: the parent stops them
-            futures = {pool.submit(family_chain, problem, fam, obj.name, levs, anchor["init"], keep): fam
-                       for fam, levs in tasks}
-            progress.update(started=len(mech_levels) + len(levels))
-            for fut in cf.as_completed(futures):
-                fam = futures[fut]
-                results[fam] = fut.result()
-                progress.update(finished=len(results[fam]), failed=sum(not r["feasible"] for r in results[fam]))
+    results = _run_families(problem, obj.name, tasks, anchor["init"], keep, k, progress)
     pts = results["mechanism"] + results["both"]
     fly = _flywheel_family(problem, cycle, levels, obj.column)
     costs = {"flywheel": fly["cost"]}
@@ -626,26 +667,7 @@ def family_sweep(problem, *, objective: str = "added_mass", points: int = 9, wor
         costs[fam] = np.array([by[round(float(lev), 12)]["values"][obj.column] if round(float(lev), 12) in by
                                else np.nan for lev in levels])
     winners = family_winners(levels, costs)
-    # the knee of the "both" front: its feasible, non-dominated points
-    for i, p in enumerate(pts):
-        p["index"] = i
-        p["on_front"] = p["knee"] = False
-    both = [p for p in pts if p["family"] == "both" and p["feasible"]]
-    if both:
-        x = np.array([p["values"][obj.column] for p in both])
-        y = np.array([p["values"]["residual_velocity_std_rad_s"] for p in both])
-        dom = dominated_mask(x, y, np.ones(x.size, bool))
-        front = sorted((i for i in range(x.size) if not dom[i]), key=lambda i: x[i])
-        for i in front:
-            both[i]["on_front"] = True
-        kf = knee_index(x[front], y[front])
-        shown = both[front[kf]] if kf is not None else min(both, key=lambda p: p["values"]["residual_velocity_std_rad_s"])
-        shown["knee"] = kf is not None
-    else:
-        shown = None   # the folder --designs knee writes: the knee, or the smoothest point of a front without one
-    for p in pts:
-        kept = p.pop("design", None)
-        p["files"] = design_files(kept, html != "none") if (p is shown and kept is not None) else {}
+    shown = _family_knee(pts, obj.column, html)
     anchor.pop("design", None)
     knee = shown["index"] if shown is not None and shown["knee"] else None
     return FamilyResult(obj, levels, pts, fly, anchor, winners, winning_ranges(winners), knee, stock,
