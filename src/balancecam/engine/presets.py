@@ -118,13 +118,22 @@ def engine_tables(*, bore_m, stroke_m, compression_ratio, speed_rpm, power_W, cy
     if ignition not in IGNITIONS:
         raise ValueError(f"ignition must be one of {IGNITIONS}, got {ignition!r}")
     diesel = ignition == "compression"
+    return (_spec_tables(bore_m, stroke_m, compression_ratio, speed_rpm, power_W, cycle, diesel,
+                         atmospheric_pressure_Pa)
+            + _model_tables(cycle, diesel, speed_rpm))
+
+
+def _spec_tables(bore_m, stroke_m, compression_ratio, speed_rpm, power_W, cycle, diesel: bool,
+                 atmospheric_pressure_Pa) -> list:
+    """:func:`engine_tables`' tables from the spec sheet: ``engine``, its load, geometry, inertia (scaled
+    from the GX120), gas and gas exchange."""
     r = 0.5 * stroke_m
     scale3 = (bore_m / REFERENCE_BORE_M) ** 3
     displacement = math.pi / 4.0 * bore_m ** 2 * stroke_m
     inertia_scale = (displacement / REFERENCE_DISPLACEMENT_M3) ** (5.0 / 3.0)
     similar = "GX120 Table 3 value scaled"
     spec = "[spec]"
-    tables = [
+    return [
         ("engine", [
             ("source", "model", "[default] the crank-angle engine model"),
             ("cycle", cycle, spec),
@@ -176,8 +185,13 @@ def engine_tables(*, bore_m, stroke_m, compression_ratio, speed_rpm, power_W, cy
             ("exhaust_flow_deg", 5.0, "[default]"),
         ]),
     ]
+
+
+def _model_tables(cycle, diesel: bool, speed_rpm) -> list:
+    """:func:`engine_tables`' model tables: combustion, heat transfer, vaporisation, valves, dipper,
+    friction and the cylinder count, each key with its default's source."""
     combustion, vaporisation = _combustion_tables(diesel, speed_rpm)
-    tables += [
+    return [
         ("engine.combustion", combustion),
         ("engine.heat_transfer", [
             ("enabled", True, "[default]"),
@@ -199,9 +213,8 @@ def engine_tables(*, bore_m, stroke_m, compression_ratio, speed_rpm, power_W, cy
             ("fmep_per_krpm2_Pa", losses.HEYWOOD_SI_FMEP_PA[2], "[default: Heywood 1988 §13.6]"
              + ("; diesels run somewhat higher friction: fit it to a motoring test" if diesel else "")),
         ]),
-        ("engine.cylinders", [("count", 1, spec)]),
+        ("engine.cylinders", [("count", 1, "[spec]")]),
     ]
-    return tables
 
 
 def _combustion_tables(diesel: bool, speed_rpm: float) -> tuple[list, list]:
