@@ -170,6 +170,23 @@ def test_components_inertia_closed_form():
     assert 1e-3 < c.inertia_kg_m2 < 5e-2
 
 
+def test_components_inertia_counts_each_throw_per_cylinder_and_the_shaft_once():
+    # Eq. 59 for n throws: each throw brings its piston, rod, pin, two arms and two counterweights, the
+    # crankshaft its two main journals once, so the engine part grows by one throw per cylinder and what is
+    # left at n = 0 is the two journals (Eq. 55, a solid cylinder each). Float sums: 1e-12 relative.
+    from balancecam.engine.config import InertiaComponentsConfig
+    from balancecam.engine.model import rotating_inertia
+    part = {n: rotating_inertia(problem_from_dict({"engine": {"inertia": {"method": "components"},
+                                                              "cylinders": {"count": n}}}).engine)
+            for n in (1, 2, 4)}
+    throw = part[2][0] - part[1][0]
+    np.testing.assert_allclose(part[4][0] - part[2][0], 2.0 * throw, rtol=1e-12)
+    c = InertiaComponentsConfig()
+    journals = 2.0 * inertia.cylinder_inertia(c.main_shaft_radius_m, c.main_shaft_length_m, c.density_kg_m3)
+    np.testing.assert_allclose(part[1][0] - throw, journals, rtol=1e-9)
+    assert part[1][1] == part[4][1] > 0.0    # one flywheel whatever the cylinder count
+
+
 def test_series_kinematics_close_to_exact():
     # the thesis' series form changes the GX120 torque by well under 1 % of its peak (λ³ ≈ 0.026)
     exact = run_engine(problem_from_dict({"engine": {}}).engine)

@@ -133,7 +133,28 @@ def stepped_disc_inertia(t1_m, r1_m, t2_m, r2_m, density_kg_m3):
     return 0.5 * density_kg_m3 * math.pi * (t1_m * r1_m ** 4 + t2_m * (r2_m ** 4 - r1_m ** 4))
 
 
-def total_inertia(piston, rod, counterweight, crank_arm, main_shaft, crank_pin, flywheel):
-    """Total rotating inertia (thesis Eq. 59) [kg m²]; the crank has two arms,
-    two counterweights and two main-shaft journals."""
-    return piston + rod + 2.0 * (counterweight + crank_arm + main_shaft) + crank_pin + flywheel
+def total_inertia(piston, rod, counterweight, crank_arm, main_shaft, crank_pin, flywheel, cylinders=1):
+    """Total rotating inertia (thesis Eq. 59) [kg m²].
+
+    Parameters
+    ----------
+    piston, rod : float
+        Equivalent inertia of one piston (Eq. 53) and one connecting rod (Eq. 54) [kg m²].
+    counterweight, crank_arm : float
+        One counterweight and one crank arm (Eq. 56–57); each throw has two of each [kg m²].
+    main_shaft : float
+        One main-shaft journal (Eq. 55); the crankshaft has two [kg m²].
+    crank_pin : float
+        One crank pin (Eq. 55) [kg m²].
+    flywheel : float
+        The flywheel (Eq. 58) [kg m²].
+    cylinders : int
+        Throws of the crankshaft, each with its piston, rod, pin, two arms and two counterweights [-].
+
+    Notes
+    -----
+    Eq. 59 for one cylinder, :math:`I = I_p + I_r + 2(I_{cw} + I_{ca} + I_{ms}) + I_{cp} + I_f`,
+    with the throw's parts counted once per cylinder:
+    :math:`I = n(I_p + I_r + 2I_{ca} + 2I_{cw} + I_{cp}) + 2I_{ms} + I_f`.
+    """
+    return cylinders * (piston + rod + 2.0 * crank_arm + 2.0 * counterweight + crank_pin) + 2.0 * main_shaft + flywheel

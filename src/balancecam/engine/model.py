@@ -227,19 +227,21 @@ def rotating_inertia(engine: EngineConfig):
     g = engine.geometry
     c = cfg.components or InertiaComponentsConfig()
     r = 0.5 * g.stroke_m
-    per_cylinder = (inertia_mod.piston_equivalent_inertia(g.piston_mass_kg, r, g.rod_length_m)
-                    + inertia_mod.rod_inertia(g.rod_mass_kg, g.rod_length_m, r)
-                    + 2.0 * inertia_mod.block_inertia(c.crank_arm_width_m, c.crank_arm_height_m,
-                                                      c.crank_arm_thickness_m, r, c.density_kg_m3)
-                    + 2.0 * inertia_mod.block_inertia(c.counterweight_width_m, c.counterweight_height_m,
-                                                      c.counterweight_thickness_m, c.counterweight_radius_m,
-                                                      c.density_kg_m3)
-                    + inertia_mod.cylinder_inertia(c.crank_pin_radius_m, c.crank_pin_length_m, c.density_kg_m3))
-    shaft = 2.0 * inertia_mod.cylinder_inertia(c.main_shaft_radius_m, c.main_shaft_length_m, c.density_kg_m3)
+    engine_part = inertia_mod.total_inertia(
+        piston=inertia_mod.piston_equivalent_inertia(g.piston_mass_kg, r, g.rod_length_m),
+        rod=inertia_mod.rod_inertia(g.rod_mass_kg, g.rod_length_m, r),
+        counterweight=inertia_mod.block_inertia(c.counterweight_width_m, c.counterweight_height_m,
+                                                c.counterweight_thickness_m, c.counterweight_radius_m,
+                                                c.density_kg_m3),
+        crank_arm=inertia_mod.block_inertia(c.crank_arm_width_m, c.crank_arm_height_m, c.crank_arm_thickness_m, r,
+                                            c.density_kg_m3),
+        main_shaft=inertia_mod.cylinder_inertia(c.main_shaft_radius_m, c.main_shaft_length_m, c.density_kg_m3),
+        crank_pin=inertia_mod.cylinder_inertia(c.crank_pin_radius_m, c.crank_pin_length_m, c.density_kg_m3),
+        flywheel=0.0, cylinders=engine.cylinders.count)
     flywheel = inertia_mod.stepped_disc_inertia(c.flywheel_hub_thickness_m, c.flywheel_hub_radius_m,
                                                 c.flywheel_rim_thickness_m, c.flywheel_rim_radius_m,
                                                 c.flywheel_density_kg_m3)
-    return engine.cylinders.count * per_cylinder + shaft, flywheel
+    return engine_part, flywheel
 
 
 def cylinder_cycle(engine: EngineConfig, theta_deg):
