@@ -145,7 +145,9 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
     -------
     CamDrawing
     """
-    profile_tolerance = _checked_profile_tolerance(profile_tolerance, bore_diameter)
+    profile_tolerance = _checked_profile_tolerance(profile_tolerance)
+    if not (0 < bore_diameter):
+        raise UserError(f"bore_diameter_m: must be > 0, got {bore_diameter}")
     keyway_width, keyway_depth, circles = _hub_cuts(bore_diameter, keyway_width, keyway_depth, holes,
                                                     keyway_angle_deg)
     screws = next((c for c in circles if c.kind == "screw"), None)
@@ -189,15 +191,13 @@ def cam_drawing(lift, base_radius, roller_radius, offset=0.0, gear_ratio=2.0,
                       check=check, holes_mm=holes_mm)
 
 
-def _checked_profile_tolerance(profile_tolerance, bore_diameter) -> float:
-    """The track's profile tolerance [m] (default :data:`PROFILE_TOLERANCE_MM`), refusing it or the bore
-    [m] where not a number above 0 (:class:`~balancecam.errors.UserError` naming the key)."""
+def _checked_profile_tolerance(profile_tolerance) -> float:
+    """The track's profile tolerance [m] (default :data:`PROFILE_TOLERANCE_MM`), refused where not a number
+    above 0 (:class:`~balancecam.errors.UserError` naming the key)."""
     if profile_tolerance is None:
         profile_tolerance = PROFILE_TOLERANCE_MM * 1e-3
     if not (math.isfinite(profile_tolerance) and profile_tolerance > 0):
         raise UserError(f"profile_tolerance_m: {profile_tolerance!r} must be a number > 0")
-    if not (0 < bore_diameter):
-        raise UserError(f"bore_diameter_m: must be > 0, got {bore_diameter}")
     return profile_tolerance
 
 

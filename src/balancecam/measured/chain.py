@@ -347,4 +347,3 @@ def _distinct(paths) -> None:
             raise UserError(f"SIGNAL.csv: {p} is the same file as {seen[key]}; give each run once "
                             f"(it would count as two runs)")
         seen[key] = p
-

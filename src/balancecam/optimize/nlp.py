@@ -974,7 +974,6 @@ def _context(ref, env: Envelope, variables: dict, settings: NLPSettings, init, p
                     lim.limit_margin + env.backoff, slack, ref.theta_rad, ref.gear_ratio)
 
 
-
 def _coil_bound(ctx: "_Context", lift, x: dict, spring: dict):
     """``omega -> `` the bound on the coil's force beyond the lumped spring at crank speed omega [N]
     (:func:`balancecam.constraints.coil_end_excess_bound`, with the lift's harmonic amplitudes)."""
@@ -1238,8 +1237,8 @@ def structure_key(scenarios, env: Envelope, variables: dict, settings: NLPSettin
         settings = dataclasses.replace(settings, goal=settings.goal.structure())
     # the plate's stock list only bounds its thickness variable (next size widens it)
     hardware = dataclasses.replace(env.hardware, thickness_options_m=())
-    blob = pickle.dumps((list(scenarios), dataclasses.replace(env, limits=limits, hardware=hardware), shape, band, settings,
-                         objective, tuple(parameters), tuple(backoffs)), protocol=4)
+    blob = pickle.dumps((list(scenarios), dataclasses.replace(env, limits=limits, hardware=hardware), shape, band,
+                         settings, objective, tuple(parameters), tuple(backoffs)), protocol=4)
     return hashlib.sha1(blob).hexdigest()
 
 
